@@ -1,0 +1,48 @@
+"""Fig. 12: Ef + Er when the beads' mean radial position reaches 166 R, vs μ, for several Ω,
+rotations free and blocked; in joules and as a share of the vane's work W."""
+import numpy as np
+
+import style
+import vanedem_data as vd
+from style import plt
+
+X_IN_R = 166.0
+
+
+def energy_at_166R(data):
+    x = X_IN_R * data.radius
+    ef = vd.value_at_mean_x(data, "E_friction", x)
+    er = vd.value_at_mean_x(data, "E_rot", x)
+    w = vd.value_at_mean_x(data, "W_vane", x)
+    return ef + er, (ef + er) / w
+
+
+def main():
+    runs = vd.figure_runs("fig12")
+    rpms = sorted({r.value("vane.rpm") for r, _ in runs})
+    colours = dict(zip(rpms, style.ordered_colours(len(rpms))))
+    fig, (ax_j, ax_w) = plt.subplots(1, 2, figsize=(8.5, 3.6))
+    for rpm in rpms:
+        for free, look in [(True, style.FREE_STYLE), (False, style.BLOCKED_STYLE)]:
+            chosen = sorted([(r, d) for r, d in runs if r.value("vane.rpm") == rpm
+                             and r.value("run.rotations") is free],
+                            key=lambda rd: rd[0].value("contact.mu_wall"))
+            mu = [r.value("contact.mu_wall") for r, _ in chosen]
+            joules, share = np.array([energy_at_166R(d) for _, d in chosen]).T
+            label = f"Ω = {rpm:g} rpm, rotations {'free' if free else 'blocked'}"
+            ax_j.plot(mu, joules * 1e3, color=colours[rpm], label=label, **look)
+            ax_w.plot(mu, 100 * share, color=colours[rpm], label=label, **look)
+    p = runs[0][1]
+    for ax in (ax_j, ax_w):
+        ax.set_xlabel("bead/vane friction μ")
+        ax.set_ylim(0, None)
+    ax_j.set_ylabel(r"$E_f + E_r$ at $\langle x\rangle$ = 166 R (mJ)")
+    ax_w.set_ylabel(r"$(E_f + E_r) / W$ at $\langle x\rangle$ = 166 R (%)")
+    ax_j.set_title(f"(a) μ' = {p['contact.mu_bead']:g}; blocked: Er = 0")
+    ax_w.set_title("(b) share of the vane's work W")
+    ax_w.legend(loc="best", fontsize=6.5)
+    style.save(fig, "fig12")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,284 @@
+"""Paths, the run files of docs/output-format.md, and the measurements drawn from them.
+
+Everything here is SI. The vane frame: x radial along the vane, y normal to it on the side it
+pushes, z vertical (SPEC §1). A run file holds root attributes (the resolved parameters, named
+"section.key"), /series (time series) and optionally /snapshots (beads).
+"""
+from __future__ import annotations
+
+import os
+from functools import cached_property
+from pathlib import Path
+
+import h5py
+import numpy as np
+
+import sweeps
+from catalog import FIGURES
+
+REPO = Path(__file__).resolve().parent.parent
+
+
+# ------------------------------------------------------------------------------------ paths
+
+def runs_root() -> Path:
+    """Directory of the run files (build/runs, or $VANEDEM_RUNS for tests)."""
+    return Path(os.environ.get("VANEDEM_RUNS", REPO / sweeps.RUNS_DIR))
+
+
+def out_dir() -> Path:
+    """Directory of the figures and the report (figures/out, or $VANEDEM_FIGURES_OUT)."""
+    path = Path(os.environ.get("VANEDEM_FIGURES_OUT", REPO / "figures" / "out"))
+    path.mkdir(parents=True, exist_ok=True)
+    return path
+
+
+def run_path(run: sweeps.Run) -> Path:
+    return runs_root() / run.experiment / f"{run.id}.h5"
+
+
+def figure_runs(figure: str) -> list[tuple[sweeps.Run, "RunData"]]:
+    """The runs figure `figure` draws (catalog.FIGURES), each with its data."""
+    use = FIGURES[figure]
+    chosen = sweeps.select(sweeps.runs(use.experiment), use.where)
+    missing = [str(run_path(r)) for r in chosen if not run_path(r).exists()]
+    if missing:
+        raise SystemExit(f"{figure}: missing run files (make {figure} runs them): {missing[:3]}")
+    return [(r, RunData(run_path(r))) for r in chosen]
+
+
+# -------------------------------------------------------------------------------- run files
+
+class RunData:
+    """One run file, read lazily."""
+
+    def __init__(self, path):
+        self.path = Path(path)
+        with h5py.File(self.path, "r") as f:
+            self.attrs = {k: _plain(v) for k, v in f.attrs.items()}
+            self.series = {k: f["series"][k][()] for k in f["series"]}
+            self.has_snapshots = "snapshots" in f
+
+    def __getitem__(self, key):
+        return self.attrs[key]
+
+    @property
+    def radius(self) -> float:
+        return float(self.attrs["particles.radius"])
+
+    @property
+    def omega(self) -> float:
+        return float(self.attrs["omega"])
+
+    @cached_property
+    def snapshots(self) -> dict:
+        if not self.has_snapshots:
+            raise ValueError(f"{self.path}: no snapshots (output.snapshot_interval = 0)")
+        with h5py.File(self.path, "r") as f:
+            return {k: f["snapshots"][k][()] for k in f["snapshots"]}
+
+    def snapshot_index(self, time: float) -> int:
+        """Index of the snapshot nearest to `time`."""
+        return int(np.argmin(np.abs(self.snapshots["time"] - time)))
+
+
+def _plain(value):
+    if isinstance(value, bytes):
+        return value.decode()
+    if isinstance(value, np.ndarray) and value.shape == ():
+        return value.item()
+    if isinstance(value, np.generic):
+        return value.item()
+    return value
+
+
+# ----------------------------------------------------------------- friction at the wall (Eq. 7)
+
+def mu_eff(sum_T, sum_N) -> float:
+    """Force-weighted effective friction Σ|T| / ΣN (Eq. 7); NaN when ΣN = 0."""
+    total_N = float(np.nansum(sum_N))
+    return float(np.nansum(sum_T)) / total_N if total_N > 0 else float("nan")
+
+
+def run_mu_eff(run: RunData) -> float:
+    """Mean effective friction of a run, Σ_t Σ|T| / Σ_t ΣN, from the series (equal intervals;
+    the row at t = 0 holds no contact)."""
+    return mu_eff(run.series["probe_sum_T"], run.series["probe_sum_N"])
+
+
+def mu_eff_series(run: RunData, block: int = 10, min_share: float = 0.25):
+    """μeff(t) in blocks of `block` series rows (ΣT/ΣN over the block), and a mask of the blocks
+    where the probe is populated (mean contact count >= min_share × its peak)."""
+    s = run.series
+    n = len(s["time"]) // block * block
+    shape = (-1, block)
+    T = s["probe_sum_T"][:n].reshape(shape).sum(axis=1)
+    N = s["probe_sum_N"][:n].reshape(shape).sum(axis=1)
+    contacts = s["probe_contacts"][:n].reshape(shape).mean(axis=1)
+    time = s["time"][:n].reshape(shape).mean(axis=1)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        mu = np.where(N > 0, T / np.where(N > 0, N, 1), np.nan)
+    populated = contacts >= max(min_share * np.nanmax(contacts), 1e-12) if n else contacts > 0
+    return time, mu, populated
+
+
+def relative_fluctuation(mu, populated) -> tuple[float, float]:
+    """(std / mean, max |μ − mean| / mean) of μeff(t) over the populated blocks."""
+    values = mu[populated & np.isfinite(mu)]
+    if values.size < 2:
+        return float("nan"), float("nan")
+    mean = values.mean()
+    return float(values.std() / mean), float(np.abs(values - mean).max() / mean)
+
+
+# ------------------------------------------------------------------ sliding and spin (Eq. 8)
+
+def contact_slip_velocity(vx, wz, omega, radius):
+    """Radial velocity of the contact point relative to the vane, ẋ + R ω'_z, ω'_z = ω_z − Ω
+    (the paper's ẋ − Rθ̇, docs/output-format.md)."""
+    return vx + radius * (wz - omega)
+
+
+def spin_velocity(wz, omega, radius):
+    """The paper's Rθ̇ = −R ω'_z: equal to ẋ when the bead rolls without sliding."""
+    return -radius * (wz - omega)
+
+
+def sliding_ratio(vx, wz, omega, radius, min_speed: float = 1e-3) -> float:
+    """Rs = mean |ẋ − Rθ̇| / |ẋ| over beads with |ẋ| >= min_speed (Eq. 8); NaN if none."""
+    vx = np.asarray(vx, dtype=float)
+    keep = np.abs(vx) >= min_speed
+    if not keep.any():
+        return float("nan")
+    slip = contact_slip_velocity(vx[keep], np.asarray(wz, dtype=float)[keep], omega, radius)
+    return float(np.mean(np.abs(slip) / np.abs(vx[keep])))
+
+
+def run_sliding_ratio(run: RunData) -> float:
+    return float(run.attrs["sliding_ratio_mean"])
+
+
+# ----------------------------------------------------------- coarse-grained fields (SPEC §4)
+
+SLAB_HALF_WIDTH = 5.0   # slab half-width in x, in R (10 R wide, like the probe)
+LAYER_WINDOW = 2.0      # half-height in y of the window fitted around a layer centre, in R
+MIN_BEADS = 8           # fewer beads in a window give no gradient
+
+
+def linear_fit(positions, values):
+    """Least-squares linear field values ≈ a + G (r − r̄) over the given beads.
+    Returns (a, G) with G[i, j] = ∂v_i/∂r_j, or NaNs when the beads do not span 3-D."""
+    positions = np.asarray(positions, dtype=float)
+    values = np.asarray(values, dtype=float)
+    nv = values.shape[1]
+    if len(positions) < 4:
+        return np.full(nv, np.nan), np.full((nv, 3), np.nan)
+    centred = positions - positions.mean(axis=0)
+    design = np.hstack([np.ones((len(positions), 1)), centred])
+    coef, _, rank, _ = np.linalg.lstsq(design, values, rcond=None)
+    if rank < 4:
+        return np.full(nv, np.nan), np.full((nv, 3), np.nan)
+    return coef[0], coef[1:].T
+
+
+def slab_fields(position, velocity, active, x0, layers, radius):
+    """Fields of one snapshot on the slab |x − x0| <= SLAB_HALF_WIDTH R.
+
+    position, velocity: [N, 3] vane frame; active: [N] bool (beads still on the vane).
+    layers: y of the layer centres (m). Returns a dict of arrays over the layers:
+    h (top of the flow, largest y + R in the slab), Vx (mean radial velocity of the slab),
+    dVx_dx, dVx_dy, dVy_dy (least-squares gradients over |y − y_c| <= LAYER_WINDOW R).
+    """
+    layers = np.asarray(layers, dtype=float)
+    in_slab = active & (np.abs(position[:, 0] - x0) <= SLAB_HALF_WIDTH * radius)
+    out = {k: np.full(len(layers), np.nan) for k in ("h", "Vx", "dVx_dx", "dVx_dy", "dVy_dy")}
+    if not in_slab.any():
+        return out
+    out["h"][:] = np.max(position[in_slab, 1]) + radius
+    out["Vx"][:] = np.mean(velocity[in_slab, 0])
+    for i, yc in enumerate(layers):
+        window = in_slab & (np.abs(position[:, 1] - yc) <= LAYER_WINDOW * radius)
+        if window.sum() < MIN_BEADS:
+            continue
+        _, grad = linear_fit(position[window], velocity[window, :2])
+        out["dVx_dx"][i], out["dVx_dy"][i] = grad[0, 0], grad[0, 1]
+        out["dVy_dy"][i] = grad[1, 1]
+    return out
+
+
+def inertial_numbers(fields, x, y, omega, radius):
+    """I, J, J' of SPEC §4 (Eqs. 2-6) from slab fields at layers y (m), slab position x (m):
+    I  = (∂Vx/∂y) R √(π / (3 Ω Vx (h − y)))
+    J  = (∂Vy/∂y) R √(π / (3 x Ω² (h − y)))
+    J' = (∂Vx/∂x) R √(π / (3 Ω Vx (h − y)))
+    NaN where Vx <= 0 or h <= y."""
+    y = np.asarray(y, dtype=float)
+    depth = fields["h"] - y
+    with np.errstate(invalid="ignore", divide="ignore"):
+        ok_i = (fields["Vx"] > 0) & (depth > 0)
+        scale_i = np.where(ok_i, np.sqrt(np.pi / (3 * omega * fields["Vx"] * depth)), np.nan)
+        ok_j = depth > 0
+        scale_j = np.where(ok_j, np.sqrt(np.pi / (3 * x * omega**2 * depth)), np.nan)
+    return {"I": fields["dVx_dy"] * radius * scale_i,
+            "J": fields["dVy_dy"] * radius * scale_j,
+            "Jp": fields["dVx_dx"] * radius * scale_i}
+
+
+SLAB_X = 33.0                      # slab position, in R (SPEC §4)
+LAYER_Y = (1.0, 3.0, 5.0, 7.0)     # layer centres, in R
+
+
+def inertial_history(run: RunData, x_in_R: float = SLAB_X, layers_in_R=LAYER_Y):
+    """Ωt and, per layer, the fields and I, J, J' at every snapshot: dict of [K, L] arrays."""
+    snaps = run.snapshots
+    R, omega = run.radius, run.omega
+    x0, layers = x_in_R * R, np.asarray(layers_in_R) * R
+    rows = []
+    for k in range(len(snaps["time"])):
+        active = snaps["left_vane"][k] == 0
+        fields = slab_fields(snaps["position"][k], snaps["velocity"][k], active, x0, layers, R)
+        fields.update(inertial_numbers(fields, x0, layers, omega, R))
+        rows.append(fields)
+    history = {key: np.array([r[key] for r in rows]) for key in rows[0]}
+    history["theta"] = omega * snaps["time"]
+    return history
+
+
+# ---------------------------------------------------------------------- energies (fig. 12)
+
+def value_at_mean_x(run: RunData, name: str, x_target: float) -> float:
+    """Series `name` interpolated at the time the beads' mean radial position reaches x_target;
+    NaN if it never does."""
+    s = run.series
+    x = s["x_mean"]
+    above = np.nonzero(x >= x_target)[0]
+    if above.size == 0:
+        return float("nan")
+    k = above[0]
+    if k == 0:
+        return float(s[name][0])
+    w = (x_target - x[k - 1]) / (x[k] - x[k - 1])
+    return float((1 - w) * s[name][k - 1] + w * s[name][k])
+
+
+# ------------------------------------------------------------- sliding bead-bead contacts
+
+def sliding_share_per_bin(run: RunData):
+    """Share of bead-bead contacts at the Coulomb limit, cumulated over the run, per radial bin
+    (NaN where a bin saw no contact)."""
+    contacts = run.series["pp_contacts"].sum(axis=0).astype(float)
+    sliding = run.series["pp_sliding"].sum(axis=0).astype(float)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(contacts > 0, sliding / np.where(contacts > 0, contacts, 1), np.nan)
+
+
+# ------------------------------------------------------------------------------- ensembles
+
+def ensemble(runs, keys, measure) -> dict:
+    """Group (Run, RunData) pairs by the values of `keys` in their overrides; each group maps to
+    the list of measure(data) over its runs (the packings, particles.seed)."""
+    groups: dict = {}
+    for run, data in runs:
+        label = tuple(run.value(k) for k in keys)
+        groups.setdefault(label, []).append(measure(data))
+    return dict(sorted(groups.items()))
