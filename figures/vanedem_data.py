@@ -162,7 +162,9 @@ def run_sliding_ratio(run: RunData) -> float:
 
 SLAB_HALF_WIDTH = 5.0   # slab half-width in x, in R (10 R wide, like the probe)
 LAYER_WINDOW = 2.0      # half-height in y of the window fitted around a layer centre, in R
-MIN_BEADS = 8           # fewer beads in a window give no gradient
+MIN_BEADS = 10          # fewer beads in a window give no gradient
+MIN_SPREAD = 0.5        # nor do beads whose y (or x) spread, std in R, is under this: one layer
+MIN_DEPTH = 2.0         # nor a layer centre less than this (in R) under the top of the flow h
 
 
 def linear_fit(positions, values):
@@ -187,7 +189,9 @@ def slab_fields(position, velocity, active, x0, layers, radius):
     position, velocity: [N, 3] vane frame; active: [N] bool (beads still on the vane).
     layers: y of the layer centres (m). Returns a dict of arrays over the layers:
     h (top of the flow, largest y + R in the slab), Vx (mean radial velocity of the slab),
-    dVx_dx, dVx_dy, dVy_dy (least-squares gradients over |y − y_c| <= LAYER_WINDOW R).
+    dVx_dx, dVx_dy, dVy_dy (least-squares gradients over |y − y_c| <= LAYER_WINDOW R; NaN where
+    the window holds under MIN_BEADS beads, spans under MIN_SPREAD R in x or y, or lies within
+    MIN_DEPTH R of the top of the flow).
     """
     layers = np.asarray(layers, dtype=float)
     in_slab = active & (np.abs(position[:, 0] - x0) <= SLAB_HALF_WIDTH * radius)
@@ -198,7 +202,9 @@ def slab_fields(position, velocity, active, x0, layers, radius):
     out["Vx"][:] = np.mean(velocity[in_slab, 0])
     for i, yc in enumerate(layers):
         window = in_slab & (np.abs(position[:, 1] - yc) <= LAYER_WINDOW * radius)
-        if window.sum() < MIN_BEADS:
+        if window.sum() < MIN_BEADS or out["h"][i] - yc < MIN_DEPTH * radius:
+            continue
+        if np.min(np.std(position[window, :2], axis=0)) < MIN_SPREAD * radius:
             continue
         _, grad = linear_fit(position[window], velocity[window, :2])
         out["dVx_dx"][i], out["dVx_dy"][i] = grad[0, 0], grad[0, 1]
@@ -244,6 +250,23 @@ def inertial_history(run: RunData, x_in_R: float = SLAB_X, layers_in_R=LAYER_Y):
     return history
 
 
+def ensemble_inertial(runs):
+    """Inertial histories of several runs (the packings), cut to their common length and stacked:
+    dict of [runs, K, L] arrays ("theta": [runs, K])."""
+    histories = [inertial_history(d) for _, d in runs]
+    K = min(len(h["theta"]) for h in histories)
+    return {key: np.array([h[key][:K] for h in histories]) for key in histories[0]}
+
+
+def finite_mean(values, axis=0):
+    """Mean of the finite values along `axis`; NaN where there is none (no warning)."""
+    values = np.asarray(values, dtype=float)
+    finite = np.isfinite(values)
+    count = finite.sum(axis=axis)
+    total = np.where(finite, values, 0).sum(axis=axis)
+    return np.where(count > 0, total / np.maximum(count, 1), np.nan)
+
+
 # ---------------------------------------------------------------------- energies (fig. 12)
 
 def value_at_mean_x(run: RunData, name: str, x_target: float) -> float:
@@ -282,3 +305,84 @@ def ensemble(runs, keys, measure) -> dict:
         label = tuple(run.value(k) for k in keys)
         groups.setdefault(label, []).append(measure(data))
     return dict(sorted(groups.items()))
+
+
+# ------------------------------------------------------------ spins near the vane (figs 6, 7)
+
+SPIN_WINDOW = (0.3, 2.5)   # Ωt range (rad) of the dense flow along the vane, where spins are read
+
+
+def layer_index(y, radius):
+    """Layer of a bead from the vane: 0 for y < 2R (touching the vane), 1 for 2R <= y < 4R, …"""
+    return np.floor(np.asarray(y) / (2 * radius)).astype(int)
+
+
+def spin_tracks(run: RunData, window=SPIN_WINDOW):
+    """Per-bead series in the window: time [K'], Rθ̇, ẋ and layer index [K', N], and a mask of
+    beads still on the vane."""
+    s = run.snapshots
+    theta = run.omega * s["time"]
+    keep = (theta >= window[0]) & (theta <= window[1])
+    R, omega = run.radius, run.omega
+    return {
+        "time": s["time"][keep],
+        "spin": spin_velocity(s["spin"][keep, :, 2], omega, R),
+        "vx": s["velocity"][keep, :, 0],
+        "layer": layer_index(s["position"][keep, :, 1], R),
+        "on_vane": s["on_vane"][keep] == 1,
+        "active": s["left_vane"][keep] == 0,
+    }
+
+
+def spin_groups(run: RunData, window=SPIN_WINDOW, approach: int = 4):
+    """The two groups of fig. 6 (SPEC §6 C10):
+    first layer: beads touching the vane in at least 80 % of the window's snapshots;
+    changing layer: beads seen in layer >= 1 and later touching the vane (layer 0).
+    Returns dict with the bead ids of both groups, the mean Rθ̇ of the first-layer beads while
+    they touch the vane, and the mean Rθ̇ of the changing beads over the `approach` snapshots
+    before they reach the vane (while still in layer >= 1)."""
+    tr = spin_tracks(run, window)
+    on, layer, spin = tr["on_vane"] & tr["active"], tr["layer"], tr["spin"]
+    K = len(tr["time"])
+    first = np.nonzero(on.sum(axis=0) >= 0.8 * K)[0] if K else np.array([], int)
+    changing, arrival, approach_values = [], [], []
+    for bead in range(spin.shape[1]):
+        above = np.nonzero((layer[:, bead] >= 1) & tr["active"][:, bead])[0]
+        if above.size == 0:
+            continue
+        later_on = np.nonzero(on[above[0]:, bead])[0]
+        if later_on.size == 0:
+            continue
+        k_arrive = above[0] + later_on[0]
+        before = [k for k in range(max(0, k_arrive - approach), k_arrive) if layer[k, bead] >= 1]
+        if not before:
+            continue
+        changing.append(bead)
+        arrival.append(k_arrive)
+        approach_values.extend(spin[before, bead])
+    first_values = spin[:, first][on[:, first]] if first.size else np.array([])
+    return {
+        "tracks": tr,
+        "first": first,
+        "changing": np.array(changing, dtype=int),
+        "arrival": np.array(arrival, dtype=int),
+        "first_mean_spin": float(np.mean(first_values)) if first_values.size else float("nan"),
+        "changing_mean_spin": float(np.mean(approach_values)) if approach_values else float("nan"),
+    }
+
+
+def spin_profile(run: RunData, layers: int = 5, window=SPIN_WINDOW):
+    """Mean Rθ̇ and ẋ per layer (0 … layers−1) over the beads on the vane's span in the window,
+    with the standard errors of the means: dict of [layers] arrays."""
+    tr = spin_tracks(run, window)
+    out = {k: np.full(layers, np.nan) for k in ("spin", "spin_err", "vx", "vx_err", "count")}
+    for i in range(layers):
+        sel = tr["active"] & (tr["layer"] == i)
+        n = int(sel.sum())
+        out["count"][i] = n
+        if n < 2:
+            continue
+        for key, values in (("spin", tr["spin"][sel]), ("vx", tr["vx"][sel])):
+            out[key][i] = values.mean()
+            out[key + "_err"][i] = values.std(ddof=1) / np.sqrt(n)
+    return out

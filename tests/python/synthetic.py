@@ -23,7 +23,7 @@ DEFAULTS = {
 }
 
 
-def write_run(path, overrides: dict, beads: int = 300, end_time: float = 0.12, seed: int = 0):
+def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, seed: int = 0):
     """Write a synthetic run file at `path` with parameters DEFAULTS updated by `overrides`."""
     p = dict(DEFAULTS)
     p.update(overrides)
@@ -78,6 +78,9 @@ def write_run(path, overrides: dict, beads: int = 300, end_time: float = 0.12, s
         f.attrs["mu_eff_mean"] = float(sum_T.sum() / sum_N.sum())
         f.attrs["sliding_ratio_mean"] = rs
         f.attrs["engine_version"] = "synthetic"
+        f.attrs["source_revision"] = "none"
+        f.attrs["steps"] = int(end_time / 2.58e-6)
+        f.attrs["wall_time"] = 1.0
         g = f.create_group("series")
         for key, value in series.items():
             g[key] = value

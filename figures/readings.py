@@ -1,0 +1,56 @@
+"""The words of the report: what each figure shows, and a physical reading of a claim that the
+model does not reproduce. Numbers are never written here; they come from the runs."""
+from __future__ import annotations
+
+CAPTIONS = {
+    "fig01": "The vane (x ∈ [0, 330 R], z ∈ [−80 R, 50 R], y = 0 in the vane frame) and the "
+             "random packing of 1500 beads in the box 33 R × 23 R × 26 R at its root, at t = 0.",
+    "fig02": "Top views of the flow (vane frame, the vane is y = 0) at four angular "
+             "displacements; grey level: the bead's layer (2 R thick) at t = 0. The flow is hit by "
+             "the vane, compressed against it by the Coriolis force and stretched radially by the "
+             "centrifugal force; layers mix as beads slip between the beads below them.",
+    "fig03": "Inertial number I = (∂Vx/∂y) R √(π/(3ΩVx(h − y))) on the slab x = 33 R "
+             "(10 R wide), in layers centred at y = R … 7 R, mean of the packings. Gradients are "
+             "least-squares fits over the beads within ±2 R of each layer centre; points are "
+             "dropped where the window holds fewer than 10 beads, spans less than R/2, or lies "
+             "within 2 R of the top of the flow h.",
+    "fig04": "(a, b) The inertial numbers J = (∂Vy/∂y) R √(π/(3xΩ²(h − y))) and "
+             "J' = (∂Vx/∂x) R √(π/(3ΩVx(h − y))) on the same slab; (c) the ratio of the traction "
+             "rate ∂Vx/∂x to the shear rate ∂Vx/∂y, averaged over the layers, at 500 and 700 rpm.",
+    "fig05": "Effective friction ΣT/ΣN over the bead-vane contacts of the probe "
+             "(x ∈ [40 R, 60 R], z ∈ [3 R, 23 R]) in 1 ms blocks, one packing per μ; the legend "
+             "gives the relative standard deviation and the largest relative excursion over the "
+             "blocks where the probe holds at least a quarter of its peak contact count.",
+    "fig06": "Spin velocity Rθ̇ = −R(ω_z − Ω) of three beads of the first layer (touching the "
+             "vane during at least 80 % of Ωt ∈ [0.3, 2.5] rad) and three beads that come down "
+             "from an upper layer onto the vane (dot: arrival). Rθ̇ = ẋ is rolling without "
+             "sliding on the vane; with this sign convention (the one of the paper's Eq. 8) a "
+             "bead rolling outward has Rθ̇ > 0.",
+    "fig07": "Measured in place of the paper's schematic: mean Rθ̇ and mean radial velocity ẋ "
+             "per layer (2 R thick, counted from the vane) over the beads still on the vane, "
+             "Ωt ∈ [0.3, 2.5] rad, for μ = 0.1 and 0.8. Error bars: standard error over the "
+             "(bead, snapshot) samples, which are correlated, so the bars are lower bounds.",
+    "fig08": "Mean effective friction of each run (Σ_t ΣT / Σ_t ΣN over the probe), mean of the "
+             "packings with its 95 % interval, rotations free and blocked; thin line: the "
+             "continuous two-segment least-squares fit over the free-rotation ensemble.",
+    "fig09": "The free-rotation runs of fig. 8: mean effective friction against the mean "
+             "sliding ratio Rs = ⟨|ẋ − Rθ̇|/|ẋ|⟩ of the beads touching the vane in the probe.",
+    "fig10": "Mean effective friction at μ = 0.4 for Kt from 0.1 Kn to Kn (the default is "
+             "2(1 − ν)/(2 − ν) Kn = 0.82 Kn), mean of the packings with 95 % intervals.",
+    "fig11": "Share of the bead-bead contacts that are at the Coulomb limit, counted over every "
+             "time step of the run, in five radial bins of 66 R along the vane (μ' = 0.4, "
+             "500 rpm, rotations free, one packing).",
+    "fig12": "Frictional dissipation Ef (all contacts, cumulated) plus rotational kinetic energy "
+             "Er when the beads' mean radial position reaches 166 R, μ' = 0.4, one packing per "
+             "point; (b) the same divided by the work W the vane has done by then.",
+}
+
+
+def reading(claim: str, verdict) -> str:
+    """Physical reading of a claim the runs do not reproduce ('' when it holds)."""
+    if verdict.holds:
+        return ""
+    return READINGS.get(claim, "")
+
+
+READINGS: dict[str, str] = {}

@@ -1,0 +1,141 @@
+"""The analysis code on synthetic data with known answers."""
+import math
+
+import numpy as np
+import pytest
+
+import stats
+import vanedem_data as vd
+
+R = 0.003
+OMEGA = 500 * 2 * math.pi / 60
+
+
+def linear_flow(beads=3000, seed=0):
+    """Beads filling x ∈ [20 R, 46 R], y ∈ [R, 12 R], z ∈ [0, 26 R] with the velocity field
+    v = V0 + G r, G known."""
+    rng = np.random.default_rng(seed)
+    pos = np.column_stack([rng.uniform(20 * R, 46 * R, beads), rng.uniform(R, 12 * R, beads),
+                           rng.uniform(0, 26 * R, beads)])
+    G = np.array([[40.0, 25.0, 3.0], [-2.0, -60.0, 1.0], [0.5, 0.0, -4.0]])   # 1/s
+    V0 = np.array([0.5, -0.2, 0.1])
+    return pos, V0 + pos @ G.T, G
+
+
+def test_linear_fit_returns_the_gradient_of_a_linear_field():
+    pos, vel, G = linear_flow()
+    a, grad = vd.linear_fit(pos, vel)
+    np.testing.assert_allclose(grad, G, rtol=1e-10, atol=1e-9)
+    np.testing.assert_allclose(a, vel.mean(axis=0), rtol=1e-12)
+
+
+def test_slab_fields_of_a_linear_field():
+    pos, vel, G = linear_flow()
+    x0, layers = 33 * R, np.array(vd.LAYER_Y) * R
+    fields = vd.slab_fields(pos, vel, np.ones(len(pos), bool), x0, layers, R)
+    np.testing.assert_allclose(fields["dVx_dx"], G[0, 0], rtol=1e-9)
+    np.testing.assert_allclose(fields["dVx_dy"], G[0, 1], rtol=1e-9)
+    np.testing.assert_allclose(fields["dVy_dy"], G[1, 1], rtol=1e-9)
+    in_slab = np.abs(pos[:, 0] - x0) <= 5 * R
+    assert fields["h"][0] == pytest.approx(pos[in_slab, 1].max() + R)
+    assert fields["Vx"][0] == pytest.approx(vel[in_slab, 0].mean())
+
+
+def test_one_layer_gives_no_y_gradient():
+    pos, vel, _ = linear_flow()
+    pos[:, 1] = R       # every bead on the vane
+    fields = vd.slab_fields(pos, vel, np.ones(len(pos), bool), 33 * R, [R], R)
+    assert np.isnan(fields["dVx_dy"][0])
+
+
+def test_inertial_numbers_equal_the_formulas():
+    # SPEC §4 (paper Eqs. 2, 6): I = ∂yVx R √(π/(3ΩVx(h−y))), J = ∂yVy R √(π/(3xΩ²(h−y))),
+    # J' = ∂xVx R √(π/(3ΩVx(h−y))).
+    fields = {"h": np.array([12 * R, 12 * R]), "Vx": np.array([2.0, 2.0]),
+              "dVx_dy": np.array([30.0, 20.0]), "dVy_dy": np.array([-50.0, -40.0]),
+              "dVx_dx": np.array([45.0, 44.0])}
+    y = np.array([R, 3 * R])
+    x = 33 * R
+    got = vd.inertial_numbers(fields, x, y, OMEGA, R)
+    for i in range(2):
+        depth = 12 * R - y[i]
+        assert got["I"][i] == pytest.approx(fields["dVx_dy"][i] * R *
+                                            math.sqrt(math.pi / (3 * OMEGA * 2.0 * depth)))
+        assert got["J"][i] == pytest.approx(fields["dVy_dy"][i] * R *
+                                            math.sqrt(math.pi / (3 * x * OMEGA**2 * depth)))
+        assert got["Jp"][i] == pytest.approx(fields["dVx_dx"][i] * R *
+                                             math.sqrt(math.pi / (3 * OMEGA * 2.0 * depth)))
+
+
+def test_inertial_numbers_undefined_above_the_flow_or_backward():
+    fields = {"h": np.array([2 * R, 12 * R]), "Vx": np.array([2.0, -1.0]),
+              "dVx_dy": np.array([30.0, 30.0]), "dVy_dy": np.array([-5.0, -5.0]),
+              "dVx_dx": np.array([45.0, 45.0])}
+    got = vd.inertial_numbers(fields, 33 * R, np.array([3 * R, 3 * R]), OMEGA, R)
+    assert np.isnan(got["I"]).all() and np.isnan(got["J"][0]) and np.isfinite(got["J"][1])
+
+
+def test_mu_eff_is_force_weighted():
+    T = np.array([0.0, 1.0, 3.0, 0.5])
+    N = np.array([0.0, 10.0, 10.0, 5.0])
+    assert vd.mu_eff(T, N) == pytest.approx((1.0 + 3.0 + 0.5) / (10.0 + 10.0 + 5.0))
+    assert math.isnan(vd.mu_eff([0.0], [0.0]))
+
+
+def test_sliding_ratio_of_hand_made_beads():
+    # Rs = mean |ẋ − Rθ̇| / |ẋ| with Rθ̇ = −R(ω_z − Ω) (SPEC §4, Eq. 8)
+    vx = np.array([1.0, 2.0, 0.5, 0.0005])
+    rolling = OMEGA - vx[0] / R          # Rθ̇ = ẋ: rolls without sliding, Rs = 0
+    half = OMEGA - 0.5 * vx[1] / R       # Rθ̇ = ẋ/2: Rs = 1/2
+    still = OMEGA                        # no spin relative to the vane: Rs = 1
+    wz = np.array([rolling, half, still, OMEGA])   # the last bead is too slow to count
+    assert vd.sliding_ratio(vx, wz, OMEGA, R) == pytest.approx((0 + 0.5 + 1) / 3)
+    assert vd.spin_velocity(rolling, OMEGA, R) == pytest.approx(vx[0])
+
+
+def test_mean_ci_uses_student_t():
+    values = [0.30, 0.32, 0.34]
+    mean, half, n = stats.mean_ci(values)
+    sd = math.sqrt(((0.02) ** 2 + 0 + (0.02) ** 2) / 2)
+    assert n == 3 and mean == pytest.approx(0.32)
+    assert half == pytest.approx(4.303 * sd / math.sqrt(3))   # t_{0.975, 2} = 4.303
+
+
+def test_knee_fit_recovers_a_knee():
+    mu = np.repeat([0.05, 0.1, 0.15, 0.2, 0.25, 0.3, 0.4, 0.6, 0.8], 3)
+    truth = np.minimum(mu, 0.27)
+    noise = np.random.default_rng(1).normal(0, 0.003, mu.size)
+    fit = stats.knee_fit(mu, truth + noise)
+    assert fit.knee == pytest.approx(0.27, abs=0.015)
+    assert fit.plateau == pytest.approx(0.27, abs=0.01)
+    assert fit.slope_below == pytest.approx(1.0, abs=0.05)
+    assert fit.slope_above == pytest.approx(0.0, abs=0.03)
+    boot = stats.bootstrap_knee(mu, truth + noise, samples=100)
+    lo, hi = stats.interval([b.knee for b in boot])
+    assert lo <= fit.knee <= hi and hi - lo < 0.03 and abs(lo - 0.27) < 0.015
+
+
+def test_value_at_mean_x_interpolates(tmp_path):
+    import synthetic
+    path = tmp_path / "r.h5"
+    synthetic.write_run(path, {"output.snapshot_interval": 0})
+    data = vd.RunData(path)
+    x = data.series["x_mean"]
+    k = np.nonzero(x >= 166 * R)[0][0]
+    w = (166 * R - x[k - 1]) / (x[k] - x[k - 1])
+    expected = (1 - w) * data.series["W_vane"][k - 1] + w * data.series["W_vane"][k]
+    assert vd.value_at_mean_x(data, "W_vane", 166 * R) == pytest.approx(expected)
+
+
+def test_sliding_share_per_bin(tmp_path):
+    import h5py
+    import synthetic
+    path = tmp_path / "r.h5"
+    synthetic.write_run(path, {"output.snapshot_interval": 0})
+    with h5py.File(path, "r+") as f:
+        del f["series/pp_contacts"], f["series/pp_sliding"]
+        f["series/pp_contacts"] = np.array([[0, 4, 0], [10, 4, 0]], dtype=float)
+        f["series/pp_sliding"] = np.array([[0, 1, 0], [5, 3, 0]], dtype=float)
+    share = vd.sliding_share_per_bin(vd.RunData(path))
+    np.testing.assert_allclose(share[:2], [5 / 10, 4 / 8])
+    assert np.isnan(share[2])
