@@ -1,0 +1,402 @@
+#!/usr/bin/python3
+"""Speed bench (issue 4): vanedem against LIGGGHTS and LAMMPS on the same run.
+
+  bench/run_bench.py [--reps 5] [--duration 0.05] [--codes vanedem,liggghts,lammps]
+  bench/run_bench.py --scaling [--reps 3] [--scaling-duration 0.02] [--counts 1500,15000,150000]
+
+Comparison mode: for repetition k = 1..reps, one packing of 1500 beads (bench/gen_packing.py,
+seed k) is run by each code in turn, the order rotating from one repetition to the next, on one
+thread each (OMP_NUM_THREADS=1, one MPI rank, no mpirun): the paper's flow at 500 rpm, mu = 0.3
+(bead/vane), mu' = 0.2 (bead/bead), Kn, Kt, bn, dt as SPEC section 3, for --duration of simulated
+time. It prints, per code, the median wall time of the time loop (vanedem: the `wall_time`
+attribute; LIGGGHTS and LAMMPS: their "Loop time"), the ratio to vanedem, bead-steps per second,
+and the mean effective friction in the probe with its statistical noise, and says whether the
+codes agree.
+
+Noise of mu_eff: each run's mean is Sum T / Sum N over the run; its standard error is estimated
+(a) within the run by batch means over --blocks contiguous time blocks (ratio estimator), and
+(b) over the repetitions, whose packings differ, as the standard deviation of the run means over
+sqrt(reps). Two codes agree when the mean of their paired (same packing) differences is within
+2 standard errors of zero, the standard error taken as the larger of (b) for the differences and
+(a) combined over the runs.
+
+Scaling mode: vanedem only, at 1500, 15 000 and 150 000 beads: the same flow in a box scaled by
+s = (N/1500)^(1/2) across the vane (y) and in height (z), x in [0, 33 R] as in the paper, the vane's
+z range scaled by s too, beads placed by vanedem itself (seeded); prints the cost per bead-step
+relative to 1500.
+
+Everything is written under --workdir (default /tmp/vanedem-bench); the last lines printed are a
+Markdown table for docs/performance.md.
+"""
+import argparse
+import math
+import os
+import re
+import resource
+import shutil
+import statistics
+import subprocess
+import sys
+import time
+
+import h5py
+import numpy as np
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+REPO = os.path.dirname(HERE)
+PY = "/usr/bin/python3"
+
+# ---------------------------------------------------------------------------------------------
+# The run's parameters (SPEC sections 1-3, bench/bench.toml); checked against what vanedem
+# resolves from bench.toml, so that the three codes cannot drift apart silently.
+R = 0.003
+RHO = 1768.0
+KN = 75000.0
+NU = 0.3
+E_REST = 0.2
+MU_WALL = 0.3
+MU_BEAD = 0.2
+RPM = 500.0
+LP, ZMIN, ZMAX = 0.99, -0.24, 0.15
+PROBE = (0.15 - 0.03, 0.15 + 0.03, 0.009, 0.069)   # x_lo, x_hi, z_lo, z_hi (vane frame)
+G = 9.81
+
+MASS = 4.0 / 3.0 * math.pi * R ** 3 * RHO
+KT = 2.0 * (1.0 - NU) / (2.0 - NU) * KN
+ZETA = abs(math.log(E_REST)) / math.sqrt(math.pi ** 2 + math.log(E_REST) ** 2)
+BN_PAIR = 2.0 * math.sqrt(MASS / 2.0 * KN) * ZETA      # m* = m/2
+BN_WALL = 2.0 * math.sqrt(MASS * KN) * ZETA            # m* = m
+TC = math.pi / (math.sqrt(KN / (MASS / 2.0)) * math.sqrt(1.0 - ZETA ** 2))
+DT = TC / 50.0
+PERIOD = 60.0 / RPM
+
+# Settings of the other codes (the fastest found here, see docs/performance.md)
+LIGGGHTS_SKIN = 0.009
+LIGGGHTS_BOUNDARY = "m"
+LIGGGHTS_MESH = (1, 1)           # vane STL subdivisions along x and z
+LAMMPS_SKIN = 0.0045
+LAMMPS_BOUNDARY = "m"
+PROBE_EVERY = 10                 # LIGGGHTS/LAMMPS sample the probe every this many steps
+
+
+def env1():
+    e = dict(os.environ)
+    e["OMP_NUM_THREADS"] = "1"
+    return e
+
+
+def run_cmd(cmd, log, cwd, cpu):
+    """Runs cmd; returns (wall-clock s, CPU s = user + sys) of the whole process."""
+    if cpu is not None:
+        cmd = ["taskset", "-c", str(cpu)] + cmd
+    r0 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    with open(log, "w") as f:
+        p = subprocess.run(cmd, cwd=cwd, stdout=f, stderr=subprocess.STDOUT, env=env1())
+    t = time.perf_counter() - t0
+    r1 = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if p.returncode != 0:
+        sys.exit(f"run_bench: {' '.join(cmd)} failed (status {p.returncode}), see {log}")
+    return t, (r1.ru_utime - r0.ru_utime) + (r1.ru_stime - r0.ru_stime)
+
+
+def nsteps_for(duration):
+    """vanedem's count of steps for a duration (the nearest whole number of dt)."""
+    return int(round(duration / DT))
+
+
+# ---------------------------------------------------------------------------------------------
+# mu_eff statistics
+
+def ratio_and_se(T, N, blocks):
+    """Sum T / Sum N over a series of per-sample sums, and its batch-means standard error."""
+    T = np.asarray(T, float)
+    N = np.asarray(N, float)
+    if N.sum() <= 0:
+        return float("nan"), float("nan")
+    mu = T.sum() / N.sum()
+    nz = np.nonzero(N)[0]
+    if len(nz) < 2 * blocks:
+        return mu, float("nan")
+    # blocks over the stretch of the run where the probe has contacts
+    idx = np.array_split(np.arange(nz[0], nz[-1] + 1), blocks)
+    Tb = np.array([T[i].sum() for i in idx])
+    Nb = np.array([N[i].sum() for i in idx])
+    resid = Tb - mu * Nb
+    se = math.sqrt((resid ** 2).sum() / (blocks * (blocks - 1))) / Nb.mean()
+    return mu, se
+
+
+def read_probe_file(path):
+    """fix ave/time output: step, Sum|T|, Sum N, count, Sum|T| over the contacts with N > 0."""
+    a = np.loadtxt(path, comments="#", ndmin=2)
+    return a[:, 1], a[:, 2], a[:, 4]
+
+
+def loop_time(log):
+    txt = open(log, errors="replace").read()
+    m = re.findall(r"Loop time of ([0-9.eE+-]+) on \d+ procs for (\d+) steps", txt)
+    if not m:
+        sys.exit(f"run_bench: no 'Loop time' in {log}")
+    end = re.findall(r"BENCH_END xmean ([0-9.eE+-]+) atoms (\d+)", txt)
+    xm = float(end[-1][0]) if end else float("nan")
+    return float(m[-1][0]), int(m[-1][1]), xm
+
+
+# ---------------------------------------------------------------------------------------------
+# the three codes
+
+class Runner:
+    def __init__(self, args):
+        self.a = args
+        self.wd = args.workdir
+        os.makedirs(self.wd, exist_ok=True)
+        self.vanedem = args.vanedem
+        self.mesh = os.path.join(self.wd, "vane.stl")
+        subprocess.run([PY, os.path.join(HERE, "vane_stl.py"), self.mesh, "--length", str(LP),
+                        "--zmin", str(ZMIN), "--zmax", str(ZMAX),
+                        "--nx", str(LIGGGHTS_MESH[0]), "--nz", str(LIGGGHTS_MESH[1])], check=True)
+        self.checked = False
+
+    def packing(self, seed):
+        prefix = os.path.join(self.wd, f"packing{seed}")
+        if not os.path.exists(prefix + ".data"):
+            # the data file's box: the beads' bounding box plus a margin; with boundary m both
+            # codes grow the domain from it as the beads spread
+            subprocess.run([PY, os.path.join(HERE, "gen_packing.py"), prefix, "-n", "1500",
+                            "--seed", str(seed), "--domain", "0.11", "-0.001", "0.08"],
+                           check=True, stderr=subprocess.DEVNULL)
+        return prefix
+
+    def vanedem_run(self, prefix, tag, duration):
+        out = os.path.join(self.wd, f"{tag}.h5")
+        cmd = [self.vanedem, "run", os.path.join(HERE, "bench.toml"),
+               "--set", f'particles.file="{prefix}.csv"', "--set", f"run.duration={duration}",
+               "--set", f"contact.clamp_normal={'true' if self.a.clamp else 'false'}",
+               "-o", out, "--quiet"]
+        wall, cpu = run_cmd(cmd, os.path.join(self.wd, f"{tag}.log"), self.wd, self.a.cpu)
+        with h5py.File(out, "r") as f:
+            at = f.attrs
+            if not self.checked:
+                self.check_params(at)
+            s = f["series"]
+            T, N = s["probe_sum_T"][1:], s["probe_sum_N"][1:]
+            mu, se = ratio_and_se(T, N, self.a.blocks)
+            # SPEC: T = 0 when N <= 0, so the raw and the N > 0 sums are the same here
+            res = dict(loop=float(at["wall_time"]), process=wall, cpu=cpu, steps=int(at["steps"]),
+                       beads=int(at["bead_count"]), mu=float(at["mu_eff_mean"]), mu_blocks=mu,
+                       mu_raw=float(at["mu_eff_mean"]), se=se, xmean=float(s["x_mean"][-1]))
+        if not self.a.keep:
+            os.remove(out)
+        return res
+
+    def check_params(self, at):
+        want = {"contact.kt_resolved": KT, "contact.bn_pair": BN_PAIR, "contact.bn_wall": BN_WALL,
+                "run.dt_resolved": DT, "particles.mass": MASS, "contact.mu_wall": MU_WALL,
+                "contact.mu_bead": MU_BEAD, "vane.rpm": RPM, "contact.kn": KN}
+        for k, v in want.items():
+            got = float(at[k])
+            if abs(got - v) > 1e-9 * abs(v):
+                sys.exit(f"run_bench: vanedem resolved {k} = {got}, the decks use {v}")
+        self.checked = True
+
+    def common_vars(self, duration, probefile):
+        return {"kn": KN, "kt": KT, "mup": MU_BEAD, "muw": MU_WALL, "period": PERIOD, "dt": DT,
+                "nsteps": nsteps_for(duration), "pxlo": PROBE[0], "pxhi": PROBE[1],
+                "pzlo": PROBE[2], "pzhi": PROBE[3], "every": PROBE_EVERY, "probefile": probefile}
+
+    def external(self, exe, deck, prefix, tag, duration, extra):
+        probefile = f"{tag}.probe"
+        v = self.common_vars(duration, probefile)
+        v.update(extra)
+        v["data"] = prefix + ".data"
+        cmd = [exe, "-in", os.path.join(HERE, deck), "-echo", "none",
+               "-log", f"{tag}.log"]
+        for k, val in v.items():
+            cmd += ["-var", k, repr(val) if isinstance(val, float) else str(val)]
+        log = os.path.join(self.wd, f"{tag}.log")
+        wall, cpu = run_cmd(cmd, os.path.join(self.wd, f"{tag}.out"), self.wd, self.a.cpu)
+        loop, steps, xm = loop_time(log)
+        T, N, Tpos = read_probe_file(os.path.join(self.wd, probefile))
+        # the comparable mean counts |T| of the contacts with N > 0 only (SPEC: T = 0 if N <= 0);
+        # mu_raw is this code's own Sum|T| / Sum N
+        mu, se = ratio_and_se(Tpos, N, self.a.blocks)
+        mu_raw, _ = ratio_and_se(T, N, self.a.blocks)
+        return dict(loop=loop, process=wall, cpu=cpu, steps=steps, beads=1500, mu=mu,
+                    mu_blocks=mu, mu_raw=mu_raw, se=se, xmean=xm)
+
+    def liggghts_run(self, prefix, tag, duration):
+        return self.external("liggghts", "in.vane.liggghts", prefix, tag, duration,
+                             {"mesh": self.mesh, "bnp": BN_PAIR, "bnw": BN_WALL,
+                              "skin": LIGGGHTS_SKIN, "bnd": LIGGGHTS_BOUNDARY,
+                              "lim": "on" if self.a.clamp else "off"})
+
+    def lammps_run(self, prefix, tag, duration):
+        return self.external("lmp", "in.vane.lammps", prefix, tag, duration,
+                             {"gnp": BN_PAIR / (MASS / 2.0), "gnw": BN_WALL / MASS, "Lp": LP,
+                              "zmin": ZMIN, "zmax": ZMAX, "thick": 10 * R,
+                              "skin": LAMMPS_SKIN, "bnd": LAMMPS_BOUNDARY})
+
+
+# ---------------------------------------------------------------------------------------------
+
+def fmt_mu(mu, se):
+    return f"{mu:.4f} ± {se:.4f}" if math.isfinite(se) else f"{mu:.4f}"
+
+
+def comparison(args):
+    r = Runner(args)
+    codes = args.codes.split(",")
+    fns = {"vanedem": r.vanedem_run, "liggghts": r.liggghts_run, "lammps": r.lammps_run}
+    for c in codes:
+        if c not in fns:
+            sys.exit(f"run_bench: unknown code {c}")
+    res = {c: [] for c in codes}
+    print(f"# parameters: m = {MASS:.6e} kg, Kn = {KN} N/m, Kt = {KT:.6f} N/m, "
+          f"bn(bead-bead) = {BN_PAIR:.6f} N s/m, bn(bead-vane) = {BN_WALL:.6f} N s/m, "
+          f"tc = {TC:.6e} s, dt = {DT:.6e} s, {nsteps_for(args.duration)} steps, "
+          f"mu = {MU_WALL}, mu' = {MU_BEAD}, {RPM} rpm, normal force "
+          f"{'clamped at 0 (LAMMPS: not available, unclamped)' if args.clamp else 'not clamped'}",
+          flush=True)
+    for k in range(1, args.reps + 1):
+        prefix = r.packing(k)
+        order = codes[(k - 1) % len(codes):] + codes[:(k - 1) % len(codes)]
+        for c in order:
+            x = fns[c](prefix, f"{c}_{k}", args.duration)
+            res[c].append(x)
+            print(f"rep {k} {c:9s} loop {x['loop']:8.3f} s  process {x['process']:8.3f} s "
+                  f"(cpu {x['cpu']:8.3f} s)  steps {x['steps']}  mu_eff {fmt_mu(x['mu'], x['se'])}"
+                  f" (raw {x['mu_raw']:.4f})  x_mean(end) {x['xmean'] / R:7.2f} R", flush=True)
+
+    print()
+    base = statistics.median(x["loop"] for x in res[codes[0]])
+    rows = []
+    stats = {}
+    for c in codes:
+        loops = [x["loop"] for x in res[c]]
+        med = statistics.median(loops)
+        cpu = statistics.median(x["cpu"] for x in res[c])
+        steps = res[c][0]["steps"]
+        mus = np.array([x["mu"] for x in res[c]])
+        raw = np.array([x["mu_raw"] for x in res[c]])
+        ses = np.array([x["se"] for x in res[c]])
+        se_rep = mus.std(ddof=1) / math.sqrt(len(mus)) if len(mus) > 1 else float("nan")
+        se_blk = math.sqrt(np.nansum(ses ** 2)) / len(ses)
+        stats[c] = (mus, ses)
+        rows.append(dict(code=c, med=med, lo=min(loops), hi=max(loops), ratio=med / base,
+                         bps=1500 * steps / med, cpu=cpu, mean=mus.mean(), raw=raw.mean(),
+                         se_rep=se_rep, se_blk=se_blk,
+                         xm=np.mean([x["xmean"] for x in res[c]]) / R))
+    print(f"{'code':9s} {'median s':>9s} {'min':>8s} {'max':>8s} {'/' + codes[0]:>9s} "
+          f"{'bead-steps/s':>13s} {'cpu s':>8s}  mu_eff  ±SE(reps) ±SE(blocks)   raw  x_mean(end)")
+    for w in rows:
+        print(f"{w['code']:9s} {w['med']:9.3f} {w['lo']:8.3f} {w['hi']:8.3f} {w['ratio']:9.2f} "
+              f"{w['bps']:13.3e} {w['cpu']:8.3f}  {w['mean']:.4f}  {w['se_rep']:.4f}    "
+              f"{w['se_blk']:.4f}    {w['raw']:.4f}  {w['xm']:7.2f} R")
+    print()
+    for c in codes[1:]:
+        d = stats[c][0] - stats[codes[0]][0]
+        se_d = d.std(ddof=1) / math.sqrt(len(d)) if len(d) > 1 else 0.0
+        se_b = math.sqrt(np.nansum(stats[c][1] ** 2) + np.nansum(stats[codes[0]][1] ** 2)) / len(d)
+        se = max(se_d, se_b)
+        ok = abs(d.mean()) <= 2 * se
+        print(f"mu_eff {c} - {codes[0]}: {d.mean():+.4f} ± {se:.4f} (paired over {len(d)} "
+              f"packings) -> {'agree' if ok else 'DO NOT agree'} within 2 SE")
+    others = [w for w in rows if w["code"] != codes[0]]
+    if others:
+        best = min(others, key=lambda w: w["med"])
+        print(f"{codes[0]} is {best['med'] / base:.2f}x as fast as the faster other code "
+              f"({best['code']})")
+
+    print("\n<!-- markdown table -->")
+    print(f"| code | median loop time (s) | min–max (s) | time / {codes[0]} | bead-steps/s | "
+          f"median process CPU (s) | μeff (mean of {args.reps}) | ±SE packings | ±SE blocks | "
+          f"μeff raw |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for w in rows:
+        print(f"| {w['code']} | {w['med']:.2f} | {w['lo']:.2f}–{w['hi']:.2f} | {w['ratio']:.2f} | "
+              f"{w['bps']:.3g} | {w['cpu']:.2f} | {w['mean']:.4f} | {w['se_rep']:.4f} | "
+              f"{w['se_blk']:.4f} | {w['raw']:.4f} |")
+    return 0
+
+
+def scaling(args):
+    counts = [int(c) for c in args.counts.split(",")]
+    wd = args.workdir
+    os.makedirs(wd, exist_ok=True)
+    base_box = np.array([33 * R, 23 * R, 26 * R])
+    rows = []
+    for n in counts:
+        # x stays [0, 33 R]: a box longer along the vane would put beads at rest where the vane
+        # already moves at several times the paper's 5 m/s (the first contacts would blow up);
+        # the layer is made thicker (y) and taller (z), and the vane taller with it
+        s = math.sqrt(n / 1500.0)
+        box = base_box * np.array([1.0, s, s])
+        sets = [f"particles.count={n}", f"particles.box_max=[{box[0]!r},{box[1]!r},{box[2]!r}]",
+                f"vane.z_min={ZMIN * s!r}", f"vane.z_max={ZMAX * s!r}",
+                f"run.duration={args.scaling_duration}"]
+        times = []
+        steps = None
+        for k in range(1, args.reps + 1):
+            out = os.path.join(wd, f"scaling_{n}_{k}.h5")
+            cmd = [args.vanedem, "run", os.path.join(HERE, "bench.toml")]
+            for x in sets + [f"particles.seed={k}"]:
+                cmd += ["--set", x]
+            cmd += ["-o", out, "--quiet"]
+            run_cmd(cmd, os.path.join(wd, f"scaling_{n}_{k}.log"), wd, args.cpu)  # (wall, cpu)
+            with h5py.File(out, "r") as f:
+                times.append(float(f.attrs["wall_time"]))
+                steps = int(f.attrs["steps"])
+                nb = int(f.attrs["bead_count"])
+            if not args.keep:
+                os.remove(out)
+            print(f"N {n:7d} rep {k}: loop {times[-1]:8.3f} s, {steps} steps, "
+                  f"{nb * steps / times[-1]:.3e} bead-steps/s", flush=True)
+        med = statistics.median(times)
+        rows.append((n, s, steps, med, med / (n * steps)))
+    c0 = rows[0][4]
+    print()
+    print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'median s':>9s} {'ns/bead-step':>13s} "
+          f"{'bead-steps/s':>13s} {'cost / ' + str(rows[0][0]):>12s}")
+    for n, s, steps, med, c in rows:
+        print(f"{n:7d} {s:6.3f} {steps:6d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} {c / c0:12.2f}")
+    print("\n<!-- markdown table -->")
+    print(f"| beads | y, z scale | steps | median loop time (s) | ns per bead-step | "
+          f"bead-steps/s | cost / {rows[0][0]} |")
+    print("|---|---|---|---|---|---|---|")
+    for n, s, steps, med, c in rows:
+        print(f"| {n} | {s:.3f} | {steps} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
+              f"{c / c0:.2f} |")
+    return 0
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("--reps", type=int, default=5, help="repetitions (packings) per code")
+    ap.add_argument("--duration", type=float, default=0.05, help="simulated time (s)")
+    ap.add_argument("--codes", default="vanedem,liggghts,lammps",
+                    help="comma-separated; the first is the reference of the ratios")
+    ap.add_argument("--blocks", type=int, default=10, help="time blocks for the within-run noise")
+    ap.add_argument("--scaling", action="store_true", help="the scaling mode (vanedem only)")
+    ap.add_argument("--scaling-duration", type=float, default=0.02)
+    ap.add_argument("--counts", default="1500,15000,150000")
+    ap.add_argument("--vanedem", default=os.path.join(REPO, "build", "bin", "vanedem"))
+    ap.add_argument("--workdir", default="/tmp/vanedem-bench")
+    ap.add_argument("--cpu", type=int, default=None, help="pin every run to this core (taskset)")
+    ap.add_argument("--keep", action="store_true", help="keep vanedem's HDF5 files")
+    ap.add_argument("--clamp", action="store_true",
+                    help="clamp the normal force at 0 (vanedem contact.clamp_normal, LIGGGHTS "
+                         "limitForce; LAMMPS' gran/hooke/history has no such option)")
+    a = ap.parse_args()
+    for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling else []) + \
+               (["lmp"] if "lammps" in a.codes and not a.scaling else []):
+        if shutil.which(exe) is None:
+            sys.exit(f"run_bench: {exe} not found (apt-get install -y liggghts lammps)")
+    if ("vanedem" in a.codes or a.scaling) and not os.access(a.vanedem, os.X_OK):
+        sys.exit(f"run_bench: {a.vanedem} not found; build the engine first")
+    a.workdir = os.path.abspath(a.workdir)
+    return scaling(a) if a.scaling else comparison(a)
+
+
+if __name__ == "__main__":
+    sys.exit(main())
