@@ -36,7 +36,7 @@ def main():
     span = (position.max(axis=0) - position.min(axis=0)) / R
     ax_zoom.set_box_aspect(tuple(span))
     ax_zoom.set_xlabel("x / R")
-    ax_zoom.set_ylabel("y / R (vane at y = 0)")
+    ax_zoom.set_ylabel("y / R")
     ax_zoom.set_zlabel("z / R")
     ax_zoom.set_title(f"(b) the packing at t = 0, seed {data['particles.seed']}, "
                       f"R = {R * 1e3:g} mm; colour: height z", fontsize=8)

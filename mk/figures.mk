@@ -21,7 +21,7 @@ FIGURE_LIBS := figures/vanedem_data.py figures/style.py figures/stats.py figures
                figures/sweeps.py
 
 ALL_RUNS :=
-ifeq ($(filter clean clean-runs,$(MAKECMDGOALS)),)
+ifeq ($(filter clean clean-runs clean-figures,$(MAKECMDGOALS)),)
 -include $(RUN_EXPERIMENTS:%=build/mk/%.mk)
 endif
 
@@ -35,7 +35,7 @@ runs_RUNS = $(ALL_RUNS)
 report_RUNS = $(ALL_RUNS)
 GOAL_RUNS = $(sort $(foreach g,$(or $(MAKECMDGOALS),figures),$($(g)_RUNS)))
 
-.PHONY: figures runs report $(FIGURE_NAMES) clean-runs clean-figures
+.PHONY: figures runs report $(FIGURE_NAMES) clean-figures
 
 figures: $(FIGURE_NAMES:%=$(FIGURE_OUT)/%.png) $(FIGURE_OUT)/REPORT.md
 runs: $(ALL_RUNS)
@@ -56,5 +56,3 @@ $(FIGURE_OUT)/REPORT.md: figures/report.py figures/claims.py $(FIGURE_LIBS) \
 
 clean-figures:
 	rm -rf $(FIGURE_OUT)
-clean-runs:
-	rm -rf build/runs build/mk

@@ -1,0 +1,199 @@
+"""The paper's claims C1-C10 (SPEC §6) checked on a reduced sweep, and the single-bead theory.
+
+The reduced sweep takes fewer points of the same experiment files (same physics, same run ids),
+so runs already made by `make figures` are reused from build/runs/ and the ones made here serve
+the figures too. A run is (re)made when its file is missing or older than the engine or its
+experiment files. About 35 runs: some 3-5 minutes on 2 cores when none exists.
+
+The tolerance of each statement and the sentence of the paper it comes from are written beside
+it in figures/claims.py. A claim the model does not reproduce is an expected failure (strict)
+with the numbers measured here; it is never deleted.
+"""
+import math
+import os
+import subprocess
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+import pytest
+
+from conftest import REPO
+
+import claims
+import sweeps
+import vanedem_data as vd
+
+ENGINE = REPO / sweeps.ENGINE
+if not ENGINE.exists():
+    pytest.skip(f"{ENGINE} is not built (`make engine`): the claim checks need the engine",
+                allow_module_level=True)
+
+# experiment -> sweep key -> the values kept (each a value of the experiment's own [sweep])
+REDUCED = {
+    "fig08": {"contact.mu_wall": [0.1, 0.2, 0.4, 0.8], "run.rotations": [True, False],
+              "particles.seed": [1, 2]},
+    "fig10": {"contact.kt": [7500.0, 75000.0], "particles.seed": [1, 2]},
+    "fig12": {"contact.mu_wall": [0.1, 0.4, 0.8], "vane.rpm": [500, 700],
+              "run.rotations": [True, False]},
+    "fig03": {"vane.rpm": [500, 700], "particles.seed": [1]},
+    "fig06": {"contact.mu_wall": [0.8]},
+}
+
+
+def reduced_runs(experiment):
+    full = sweeps.sweep_table(experiment)
+    reduced = REDUCED[experiment]
+    for key, values in reduced.items():
+        assert key in full and all(v in full[key] for v in values), (experiment, key)
+    table = {key: reduced.get(key, values) for key, values in full.items()}
+    return sweeps.expand(experiment, table)
+
+
+def make_run(run):
+    path = REPO / run.path
+    if sweeps.up_to_date(run.path):
+        return
+    path.parent.mkdir(parents=True, exist_ok=True)
+    result = subprocess.run(run.command(engine=str(ENGINE)), cwd=REPO, capture_output=True,
+                            text=True)
+    assert result.returncode == 0, f"{run.name}: {result.stderr.strip()}"
+
+
+@pytest.fixture(scope="module")
+def runs():
+    todo = [run for experiment in REDUCED for run in reduced_runs(experiment)]
+    workers = int(os.environ.get("VANEDEM_JOBS", os.cpu_count() or 2))
+    with ThreadPoolExecutor(max_workers=workers) as pool:
+        list(pool.map(make_run, todo))
+    return {exp: [(r, vd.RunData(REPO / r.path)) for r in reduced_runs(exp)] for exp in REDUCED}
+
+
+def explain(verdict):
+    lines = [f"{verdict.claim}: {verdict.text}"]
+    lines += [f"  {'ok  ' if ok else 'FAIL'} {part}" for part, ok in verdict.parts.items()]
+    lines += [f"  {name} = {value}" for name, value in verdict.numbers.items()]
+    return "\n".join(lines)
+
+
+def free(runs_):
+    return [rd for rd in runs_ if rd[0].value("run.rotations") is True]
+
+
+def test_c1_friction_follows_mu_then_saturates(runs):
+    v = claims.check_c1(runs["fig08"])
+    assert v.holds, explain(v)
+
+
+def test_c2_blocked_rotations_follow_mu(runs):
+    v = claims.check_c2(runs["fig08"])
+    assert v.holds, explain(v)
+
+
+def test_c3_fluctuations_grow_above_mu_02(runs):
+    v = claims.check_c3(free(runs["fig08"]))
+    assert v.holds, explain(v)
+
+
+def test_c4_sliding_ratio_falls_and_friction_saturates(runs):
+    v = claims.check_c4(free(runs["fig08"]))
+    assert v.holds, explain(v)
+
+
+def test_c5_saturated_friction_depends_on_kt(runs):
+    v = claims.check_c5(runs["fig10"])
+    assert v.holds, explain(v)
+
+
+def test_c6_sliding_contacts_drop_and_differ_along_the_vane(runs):
+    chosen = [rd for rd in free(runs["fig12"]) if rd[0].value("vane.rpm") == 500]
+    v = claims.check_c6(chosen)
+    assert v.holds, explain(v)
+
+
+def test_c7_dissipation_saturates_independently_of_omega(runs):
+    v = claims.check_c7(runs["fig12"])
+    assert v.holds, explain(v)
+
+
+def test_c8_inertial_number_decreases_to_001(runs):
+    v = claims.check_c8([rd for rd in runs["fig03"] if rd[0].value("vane.rpm") == 500])
+    assert v.holds, explain(v)
+
+
+def test_c9_traction_over_shear_above_5_beyond_600_rpm(runs):
+    v = claims.check_c9(runs["fig03"])
+    assert v.holds, explain(v)
+
+
+def test_c10_layer_changing_beads_spin_opposite(runs):
+    v = claims.check_c10(runs["fig06"])
+    assert v.holds, explain(v)
+
+
+def test_mu_eff_mean_attribute_matches_the_series(runs):
+    """The engine's mu_eff_mean (Σ_steps) and the series' interval means agree (equal steps per
+    row, so Σ_rows mean ΣT / Σ_rows mean ΣN is the same ratio up to the last partial row)."""
+    for run, data in runs["fig08"]:
+        assert vd.run_mu_eff(data) == pytest.approx(data["mu_eff_mean"], rel=2e-3), run.name
+
+
+# --------------------------------------------------------------- single bead (SPEC §6, refs 6-8)
+
+R = 0.003
+
+
+def single_bead(tmp_path, mu, rotations=True):
+    """One bead co-rotating with the vane at x = 5 R, touching it, no gravity; the probe covers
+    the whole vane. Returns the run data."""
+    omega = 500 * 2 * math.pi / 60
+    x0, y0 = 5 * R, R
+    csv = tmp_path / "bead.csv"
+    csv.write_text("x,y,z,vx,vy,vz,wx,wy,wz\n"
+                   f"{x0!r},{y0!r},0,{-omega * y0!r},{omega * x0!r},0,0,0,{omega!r}\n")
+    out = tmp_path / "bead.h5"
+    sets = {"particles.file": f'"{csv}"', "gravity.g": "[0,0,0]", "contact.mu_wall": repr(mu),
+            "run.rotations": "true" if rotations else "false", "vane.rpm": "500",
+            "probe.x_center": "0.5", "probe.half_width": "0.495", "probe.z_min": "-0.01",
+            "probe.z_max": "0.01", "output.snapshot_interval": "0"}
+    args = [str(ENGINE), "run", str(REPO / "experiments" / "paper.toml")]
+    for key, value in sets.items():
+        args += ["--set", f"{key}={value}"]
+    result = subprocess.run(args + ["-o", str(out), "--quiet"], capture_output=True, text=True)
+    assert result.returncode == 0, result.stderr
+    return vd.RunData(out)
+
+
+def growth_rate(data, window):
+    """λ of x ∝ e^{λΩt} from a least-squares fit of the linear bead law ẍ = a x + b ẋ + c
+    (derivatives in θ = Ωt) over the window; λ is the positive root of λ² − bλ − a = 0.
+    The constant c takes up the centrifugal push mΩ²R off the vane (N = 2mΩẋ − mΩ²R for a bead
+    centred at y = R), which shifts x by a constant while sliding."""
+    theta, x = data.series["theta"], data.series["x_mean"]
+    d1 = np.gradient(x, theta)
+    d2 = np.gradient(d1, theta)
+    m = (theta > window[0]) & (theta < window[1])
+    design = np.column_stack([x[m], d1[m], np.ones(m.sum())])
+    (a, b, _), *_ = np.linalg.lstsq(design, d2[m], rcond=None)
+    return (b + math.sqrt(b * b + 4 * a)) / 2
+
+
+@pytest.mark.parametrize("mu, rotations", [(0.1, True), (0.5, False)])
+def test_single_bead_sliding_grows_as_theory(tmp_path, mu, rotations):
+    # Sliding bead: ẍ = Ω² x − 2 μ Ω ẋ, so λ = √(1 + μ²) − μ (SPEC §6, refs 6-8); μ = 0.1 is
+    # below the rolling threshold, μ = 0.5 with rotations blocked can only slide.
+    data = single_bead(tmp_path, mu, rotations)
+    assert growth_rate(data, (1.0, 4.0)) == pytest.approx(math.sqrt(1 + mu**2) - mu, rel=0.01)
+
+
+def test_single_bead_rolls_above_threshold(tmp_path):
+    # Rolling without sliding: (1 + 2/5) ẍ = Ω² x, λ = √(5/7); reached for μ > 1/(7√(5/7));
+    # then T/N = (2/7 m Ω² x)/(2 m Ω ẋ − m Ω² R) → 1/(7λ) ≈ 0.169 (SPEC §6) as x grows; read
+    # late (θ > 4, x > 70 R), where the correction R/(2λx) is under 1 %.
+    mu = 0.5
+    assert mu > 1 / (7 * math.sqrt(5 / 7))
+    data = single_bead(tmp_path, mu)
+    lam = math.sqrt(5 / 7)
+    assert growth_rate(data, (1.5, 4.5)) == pytest.approx(lam, rel=0.01)
+    m = (data.series["theta"] > 4.0) & (data.series["theta"] < 5.5)
+    ratio = vd.mu_eff(data.series["probe_sum_T"][m], data.series["probe_sum_N"][m])
+    assert ratio == pytest.approx(1 / (7 * lam), rel=0.02)
