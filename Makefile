@@ -1,0 +1,73 @@
+# vanedem: `make figures` draws every figure of the paper, `make check` runs the tests and checks
+# the paper's claims. Both install what a fresh Debian 12 machine lacks (tools/install-deps).
+#
+#   make / make engine   build build/bin/vanedem (Release, -O3)
+#   make check           C++ tests (ctest) and Python tests and claim checks (pytest)
+#   make check SANITIZE=1  the C++ tests built with AddressSanitizer + UBSan (in build-asan/)
+#   make figures         every figure and figures/out/REPORT.md (see mk/figures.mk)
+#   make clean           remove build products (not the runs: make clean-runs)
+
+SHELL := /bin/bash
+BUILD := build
+JOBS ?= $(shell nproc 2>/dev/null || echo 2)
+ifeq ($(SANITIZE),1)
+  BUILD := build-asan
+  CMAKE_FLAGS += -DVANEDEM_SANITIZE=ON -DCMAKE_BUILD_TYPE=RelWithDebInfo
+else
+  CMAKE_FLAGS += -DCMAKE_BUILD_TYPE=Release
+endif
+VANEDEM := build/bin/vanedem
+DEPS_STAMP := $(BUILD)/.deps-ok
+
+.PHONY: all engine check check-cpp check-python deps clean clean-runs FORCE
+all: engine
+engine: $(VANEDEM)
+
+# The packages are checked once per build directory; delete the stamp to check again.
+$(DEPS_STAMP):
+	@tools/install-deps
+	@mkdir -p $(BUILD) && touch $@
+deps: $(DEPS_STAMP)
+
+$(BUILD)/CMakeCache.txt: CMakeLists.txt tests/cpp/CMakeLists.txt | $(DEPS_STAMP)
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS) > $(BUILD)/cmake.log || { cat $(BUILD)/cmake.log; exit 1; }
+
+# cmake decides what to rebuild; the binary's time stamp changes only when it is relinked, so runs
+# that depend on it are redone only when the engine changed.
+$(BUILD)/bin/vanedem: $(BUILD)/CMakeCache.txt FORCE
+	@set -o pipefail; cmake --build $(BUILD) -j $(JOBS) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^make\[" || true; }
+	@test -x $@
+
+ifneq ($(BUILD),build)
+$(VANEDEM): $(BUILD)/bin/vanedem
+endif
+
+PY = $(shell tools/find-python)
+
+check-cpp: $(BUILD)/bin/vanedem
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+check-python: $(VANEDEM) | $(DEPS_STAMP)
+	@py="$(PY)"; test -n "$$py" || exit 1; \
+	  $$py -m pytest tests/python -q -p no:cacheprovider; rc=$$?; \
+	  if [ $$rc -eq 5 ]; then echo "pytest: no tests collected"; rc=1; fi; exit $$rc
+
+ifeq ($(SANITIZE),1)
+check: check-cpp
+else
+# Both runners run and print their summaries; the check fails if either fails.
+check: $(BUILD)/bin/vanedem
+	@rc=0; $(MAKE) --no-print-directory check-cpp || rc=1; \
+	  $(MAKE) --no-print-directory check-python || rc=1; \
+	  if [ $$rc -ne 0 ]; then echo "make check: FAILED (see the summaries above)"; fi; exit $$rc
+endif
+
+clean:
+	rm -rf build build-asan figures/out
+
+clean-runs:
+	rm -rf build/runs
+
+FORCE:
+
+-include mk/figures.mk

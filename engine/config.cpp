@@ -1,0 +1,235 @@
+#include "config.hpp"
+
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <toml.hpp>
+
+#include "errors.hpp"
+
+namespace vanedem {
+namespace fs = std::filesystem;
+namespace {
+
+const char* const kSections[] = {"particles", "contact", "vane", "gravity", "run", "probe", "output"};
+
+std::string type_name(const toml::value& v) {
+  std::ostringstream s;
+  s << v.type();
+  return s.str();
+}
+
+std::string show(const toml::value& v) {
+  std::ostringstream s;
+  s << v;
+  std::string out = s.str();
+  while (!out.empty() && (out.back() == '\n' || out.back() == ' ')) out.pop_back();
+  return out;
+}
+
+double as_real(const toml::value& v, const std::string& where) {
+  if (v.is_floating()) return v.as_floating();
+  if (v.is_integer()) return static_cast<double>(v.as_integer());
+  throw InputError(where + ": expected a number, found a " + type_name(v) + " (" + show(v) + ")");
+}
+
+// Assigns a TOML value to one parameter, checking its type (and that reals are finite).
+// `base_dir` resolves relative file paths.
+void assign(Params& p, const ParamKey& key, const toml::value& v, const std::string& where,
+            const fs::path& base_dir) {
+  std::visit(
+      [&](auto member) {
+        using T = std::decay_t<decltype(p.*member)>;
+        if constexpr (std::is_same_v<T, double>) {
+          const double x = as_real(v, where);
+          if (!std::isfinite(x)) throw InputError(where + ": " + show(v) + " is not a finite number");
+          p.*member = x;
+        } else if constexpr (std::is_same_v<T, long long>) {
+          if (!v.is_integer())
+            throw InputError(where + ": expected an integer, found a " + type_name(v) + " (" + show(v) + ")");
+          p.*member = v.as_integer();
+        } else if constexpr (std::is_same_v<T, bool>) {
+          if (!v.is_boolean())
+            throw InputError(where + ": expected true or false, found a " + type_name(v) + " (" + show(v) + ")");
+          p.*member = v.as_boolean();
+        } else if constexpr (std::is_same_v<T, std::string>) {
+          if (!v.is_string())
+            throw InputError(where + ": expected a string, found a " + type_name(v) + " (" + show(v) + ")");
+          std::string s = v.as_string().str;
+          if (key.name == std::string("particles.file") && !s.empty() && fs::path(s).is_relative())
+            s = (base_dir / s).lexically_normal().string();
+          p.*member = s;
+        } else {  // std::array<double, 3>
+          if (!v.is_array() || v.as_array().size() != 3)
+            throw InputError(where + ": expected a list of 3 numbers, found " + show(v));
+          std::array<double, 3> a{};
+          for (int k = 0; k < 3; ++k) {
+            a[k] = as_real(v.as_array()[k], where);
+            if (!std::isfinite(a[k])) throw InputError(where + ": " + show(v) + " holds a number that is not finite");
+          }
+          p.*member = a;
+        }
+      },
+      key.member);
+}
+
+toml::value parse_file(const std::string& path) {
+  std::ifstream probe(path);
+  if (!probe) throw InputError(path + ": cannot read the experiment file");
+  try {
+    return toml::parse(path);
+  } catch (const toml::syntax_error& e) {
+    std::string what = e.what();
+    what = what.substr(0, what.find('\n'));
+    const std::string prefix = "[error] ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    const auto colon = what.find(": ");
+    if (what.rfind("toml::", 0) == 0 && colon != std::string::npos) what = what.substr(colon + 2);
+    throw InputError(path + ":" + std::to_string(e.location().line()) + ": TOML syntax error: " + what);
+  } catch (const std::exception& e) {
+    throw InputError(path + ": " + e.what());
+  }
+}
+
+std::string read_text(const std::string& path) {
+  std::ifstream in(path);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+void check_sweep(const toml::value& sweep, const std::string& path) {
+  if (!sweep.is_table()) throw InputError(path + ": sweep: expected a table of lists");
+  for (const auto& [name, values] : sweep.as_table()) {
+    const std::string where = path + ": sweep." + name;
+    const ParamKey* key = find_param_key(name);
+    if (!key) throw InputError(where + ": unknown parameter '" + name + "'");
+    if (!values.is_array() || values.as_array().empty())
+      throw InputError(where + ": expected a non-empty list of values");
+    Params scratch;
+    for (const auto& v : values.as_array()) assign(scratch, *key, v, where, fs::path("."));
+  }
+}
+
+// Applies one experiment file (after the files it extends) to p.
+void apply_file(const std::string& path, Experiment& ex, std::set<std::string>& chain, int depth) {
+  const std::string canonical = fs::weakly_canonical(path).string();
+  if (chain.count(canonical)) throw InputError(path + ": extends: the files extend each other in a cycle");
+  chain.insert(canonical);
+  const toml::value root = parse_file(path);
+  if (!root.is_table()) throw InputError(path + ": not a TOML table");
+  const fs::path dir = fs::path(path).parent_path();
+  const auto& table = root.as_table();
+  ex.toml_text += (depth == 0 ? "" : "\n# ---- extended file: " + path + " ----\n") + read_text(path);
+  if (auto it = table.find("extends"); it != table.end()) {
+    if (!it->second.is_string()) throw InputError(path + ": extends: expected a file name (string)");
+    const std::string base = (dir / it->second.as_string().str).lexically_normal().string();
+    apply_file(base, ex, chain, depth + 1);
+  }
+  for (const auto& [section, content] : table) {
+    if (section == "extends") continue;
+    if (section == "sweep") {
+      check_sweep(content, path);
+      continue;
+    }
+    bool known_section = false;
+    for (const char* s : kSections) known_section |= section == s;
+    if (!known_section)
+      throw InputError(path + ": unknown key '" + section +
+                       "' (sections are particles, contact, vane, gravity, run, probe, output, sweep)");
+    if (!content.is_table()) throw InputError(path + ": " + section + ": expected a table [" + section + "]");
+    for (const auto& [name, value] : content.as_table()) {
+      const std::string dotted = section + "." + name;
+      const ParamKey* key = find_param_key(dotted);
+      if (!key) throw InputError(path + ": unknown key '" + dotted + "'");
+      assign(ex.params, *key, value, path + ": " + dotted, dir);
+      ex.origin[dotted] = path;
+    }
+  }
+  chain.erase(canonical);
+}
+
+void apply_override(const std::string& option, Experiment& ex) {
+  const std::string where = "--set " + option;
+  const auto eq = option.find('=');
+  if (eq == std::string::npos || eq == 0) throw InputError(where + ": expected section.key=value");
+  const std::string name = option.substr(0, eq), text = option.substr(eq + 1);
+  const ParamKey* key = find_param_key(name);
+  if (!key) throw InputError(where + ": unknown key '" + name + "'");
+  toml::value value;
+  try {
+    std::istringstream in("value = " + text);
+    value = toml::parse(in, "--set").as_table().at("value");
+  } catch (const std::exception&) {
+    if (!std::holds_alternative<std::string Params::*>(key->member))
+      throw InputError(where + ": '" + text + "' is not a value (write it as in TOML: 0.3, true, [0,0,-9.81], \"beads.csv\")");
+    value = toml::value(text);  // a bare string, e.g. a file name
+  }
+  assign(ex.params, *key, value, where, fs::current_path());
+  ex.origin[name] = "--set";
+}
+
+std::string where_of(const std::map<std::string, std::string>& origin, const std::string& key) {
+  auto it = origin.find(key);
+  return (it == origin.end() ? std::string("default") : it->second) + ": " + key;
+}
+
+}  // namespace
+
+Experiment load_experiment(const std::string& path, const std::vector<std::string>& overrides) {
+  Experiment ex;
+  ex.path = path;
+  ex.overrides = overrides;
+  std::set<std::string> chain;
+  apply_file(path, ex, chain, 0);
+  for (const auto& o : overrides) apply_override(o, ex);
+  validate(ex.params, ex.origin);
+  return ex;
+}
+
+void validate(const Params& p, const std::map<std::string, std::string>& origin) {
+  auto require = [&](bool ok, const std::string& key, const std::string& value, const std::string& rule) {
+    if (!ok) throw InputError(where_of(origin, key) + " = " + value + ": " + rule);
+  };
+  auto num = [](double x) {
+    std::ostringstream s;
+    s.precision(10);
+    s << x;
+    return s.str();
+  };
+  require(p.count >= 1, "particles.count", std::to_string(p.count), "must be at least 1");
+  require(p.radius > 0, "particles.radius", num(p.radius), "must be > 0");
+  require(p.density > 0, "particles.density", num(p.density), "must be > 0");
+  require(p.seed >= 0, "particles.seed", std::to_string(p.seed), "must be >= 0");
+  if (p.file.empty())
+    for (int a = 0; a < 3; ++a)
+      require(p.box_max[a] - p.box_min[a] >= 2.0 * p.radius, "particles.box_max",
+              "[" + num(p.box_max[0]) + ", " + num(p.box_max[1]) + ", " + num(p.box_max[2]) + "]",
+              "the box must be at least one bead diameter (2R) wide along x, y and z beyond box_min");
+  require(p.kn > 0, "contact.kn", num(p.kn), "must be > 0");
+  require(p.kt >= 0, "contact.kt", num(p.kt), "must be >= 0 (0 means the Poisson-ratio formula)");
+  require(p.poisson >= 0 && p.poisson <= 0.5, "contact.poisson", num(p.poisson), "must be in [0, 0.5]");
+  require(p.restitution > 0 && p.restitution <= 1, "contact.restitution", num(p.restitution), "must be in (0, 1]");
+  require(p.mu_wall >= 0, "contact.mu_wall", num(p.mu_wall), "friction must be >= 0");
+  require(p.mu_bead >= 0, "contact.mu_bead", num(p.mu_bead), "friction must be >= 0");
+  require(p.length > 0, "vane.length", num(p.length), "must be > 0");
+  require(p.vane_z_min < p.vane_z_max, "vane.z_min", num(p.vane_z_min), "must be below vane.z_max = " + num(p.vane_z_max));
+  require(p.duration >= 0, "run.duration", num(p.duration), "must be >= 0 (0: until the beads have left the vane)");
+  require(p.max_duration > 0, "run.max_duration", num(p.max_duration), "must be > 0");
+  require(p.dt >= 0, "run.dt", num(p.dt), "must be >= 0 (0: dt_fraction times the contact time)");
+  require(p.dt_fraction > 0 && p.dt_fraction <= 0.1, "run.dt_fraction", num(p.dt_fraction),
+          "must be in (0, 0.1]: a time step above a tenth of the contact time is unstable or inaccurate");
+  const Derived d = derive(p);
+  require(d.dt <= 0.1 * d.contact_time * (1 + 1e-12), "run.dt", num(p.dt),
+          "is above a tenth of the bead-bead contact time tc = " + num(d.contact_time) +
+              " s; the largest safe value is tc/10 = " + num(0.1 * d.contact_time) + " s");
+  require(p.probe_half_width > 0, "probe.half_width", num(p.probe_half_width), "must be > 0");
+  require(p.probe_z_min < p.probe_z_max, "probe.z_min", num(p.probe_z_min), "must be below probe.z_max = " + num(p.probe_z_max));
+  require(p.series_interval > 0, "output.series_interval", num(p.series_interval), "must be > 0");
+  require(p.snapshot_interval >= 0, "output.snapshot_interval", num(p.snapshot_interval), "must be >= 0 (0: no snapshots)");
+  require(p.radial_bins >= 1 && p.radial_bins <= 10000, "output.radial_bins", std::to_string(p.radial_bins), "must be in [1, 10000]");
+}
+
+}  // namespace vanedem

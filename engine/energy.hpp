@@ -1,0 +1,51 @@
+#pragma once
+// Kinetic energies of the beads, lab frame (paper Eq. 9), in J.
+#include "simulation.hpp"
+
+namespace vanedem {
+
+struct KineticEnergy {
+  double translational = 0.0;
+  double rotational = 0.0;
+};
+
+inline KineticEnergy kinetic_energy(const Simulation& sim) {
+  KineticEnergy e;
+  const Beads& b = sim.beads();
+  for (std::size_t k = 0; k < b.size(); ++k) {
+    e.translational += b.velocity[k].squaredNorm();
+    e.rotational += b.spin[k].squaredNorm();
+  }
+  e.translational *= 0.5 * sim.derived().mass;
+  e.rotational *= 0.5 * sim.derived().inertia;
+  return e;
+}
+
+// Power of gravity on the beads now, W: sum m g.v.
+inline double gravity_power(const Simulation& sim) {
+  const auto& g = sim.params().g;
+  const Vec3 weight = sim.derived().mass * Vec3(g[0], g[1], g[2]);
+  double p = 0.0;
+  for (const Vec3& v : sim.beads().velocity) p += weight.dot(v);
+  return p;
+}
+
+// A running sum of per-step increments w_n read as the trapezoidal rule:
+// w_0/2 + w_1 + ... + w_{n-1} + w_n/2. Velocity Verlet changes the kinetic energy between whole
+// steps by that rule, so the work and losses summed this way balance it to second order in dt.
+class TrapezoidSum {
+ public:
+  void add(double w) {
+    if (count_ == 0) first_ = w;
+    sum_ += w;
+    last_ = w;
+    ++count_;
+  }
+  double value() const { return count_ == 0 ? 0.0 : sum_ - 0.5 * first_ - 0.5 * last_; }
+
+ private:
+  double sum_ = 0.0, first_ = 0.0, last_ = 0.0;
+  long long count_ = 0;
+};
+
+}  // namespace vanedem

@@ -1,0 +1,81 @@
+// vanedem: the command line. `vanedem run EXPERIMENT.toml [--set section.key=value]... [-o OUT.h5] [--quiet]`
+#include <unistd.h>
+
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "config.hpp"
+#include "errors.hpp"
+#include "run.hpp"
+#include "simulation.hpp"
+#include "version.hpp"
+
+namespace {
+
+std::string keys_help() {
+  std::string out = "Experiment keys (section.key, unit, default: meaning); see docs/experiments.md:\n";
+  const vanedem::Params defaults;
+  for (const auto& k : vanedem::param_keys()) {
+    std::string value = std::visit(
+        [&](auto member) -> std::string {
+          using T = std::decay_t<decltype(defaults.*member)>;
+          const auto& v = defaults.*member;
+          if constexpr (std::is_same_v<T, bool>) return v ? "true" : "false";
+          else if constexpr (std::is_same_v<T, std::string>) return "\"" + v + "\"";
+          else if constexpr (std::is_same_v<T, long long>) return std::to_string(v);
+          else if constexpr (std::is_same_v<T, double>) {
+            char b[32];
+            std::snprintf(b, sizeof b, "%g", v);
+            return b;
+          } else {
+            char b[96];
+            std::snprintf(b, sizeof b, "[%g, %g, %g]", v[0], v[1], v[2]);
+            return b;
+          }
+        },
+        k.member);
+    out += "  " + std::string(k.name) + " (" + k.unit + ", " + value + "): " + k.help + "\n";
+  }
+  return out;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"vanedem: DEM of beads flowing along a rotating vane (Materials 2011, 4, rolling transition)"};
+  app.set_version_flag("--version", std::string("vanedem ") + vanedem::kVersion + " (" + vanedem::kSourceRevision + ")");
+  app.require_subcommand(1);
+  CLI::App* run = app.add_subcommand("run", "run one experiment and write its HDF5 output");
+  std::string experiment, output = "out.h5";
+  std::vector<std::string> overrides;
+  bool quiet = false;
+  run->add_option("experiment", experiment, "experiment file (TOML)")->required();
+  run->add_option("--set", overrides, "override a key: section.key=value (TOML value), repeatable")
+      ->allow_extra_args(false);
+  run->add_option("-o,--output", output, "output HDF5 file")->capture_default_str();
+  run->add_flag("-q,--quiet", quiet, "no progress line");
+  run->footer(keys_help());
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
+  }
+  try {
+    const vanedem::Experiment ex = vanedem::load_experiment(experiment, overrides);
+    vanedem::RunOptions options;
+    options.output = output;
+    options.progress = !quiet && ::isatty(STDERR_FILENO);
+    return vanedem::run_experiment(ex, options);
+  } catch (const vanedem::InputError& e) {
+    std::fprintf(stderr, "vanedem: %s\n", e.what());
+    return 2;
+  } catch (const vanedem::BlowUp& e) {
+    std::fprintf(stderr, "\nvanedem: %s: %s\n", experiment.c_str(), e.what());
+    return 3;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "\nvanedem: %s: %s\n", experiment.c_str(), e.what());
+    return 1;
+  }
+}

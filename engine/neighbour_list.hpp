@@ -1,0 +1,42 @@
+#pragma once
+// Verlet list of bead pairs closer than 2R + skin, built from a hashed cell grid, rebuilt when a
+// bead has moved more than skin/2 since the last build, so that the cost of a step grows
+// linearly with the number of beads. Each pair carries its contact history (the tangential
+// spring) from one build to the next.
+#include <cstdint>
+#include <vector>
+
+#include "vec3.hpp"
+
+namespace vanedem {
+
+struct BeadPair {
+  int i, j;              // i < j
+  Vec3 spring{0, 0, 0};  // m, accumulated tangential displacement, lab frame
+  bool touching = false;
+};
+
+class NeighbourList {
+ public:
+  NeighbourList(double radius, double skin);
+  // Rebuilds the list if needed; returns true if it did.
+  bool update(const std::vector<Vec3>& positions);
+  std::vector<BeadPair>& pairs() { return pairs_; }
+  const std::vector<BeadPair>& pairs() const { return pairs_; }
+  long long builds() const { return builds_; }
+
+ private:
+  void build(const std::vector<Vec3>& positions);
+  double cutoff_, half_skin2_, cell_;
+  std::vector<BeadPair> pairs_, old_pairs_;
+  std::vector<Vec3> built_at_;
+  // hashed cell grid
+  std::vector<std::uint64_t> cell_key_;
+  std::vector<int> order_;
+  std::vector<std::int64_t> table_key_;
+  std::vector<int> table_start_, table_end_;
+  std::vector<int> candidates_;
+  long long builds_ = 0;
+};
+
+}  // namespace vanedem

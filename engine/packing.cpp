@@ -1,0 +1,248 @@
+#include "packing.hpp"
+
+#include <cmath>
+#include <cstdint>
+#include <fstream>
+#include <sstream>
+#include <unordered_map>
+#include <vector>
+
+#include "errors.hpp"
+
+namespace vanedem {
+namespace {
+
+// xoshiro256** (Blackman and Vigna), seeded by splitmix64: portable and identical everywhere,
+// unlike the distributions of <random>.
+class Rng {
+ public:
+  explicit Rng(std::uint64_t seed) {
+    for (auto& s : s_) {
+      seed += 0x9e3779b97f4a7c15ULL;
+      std::uint64_t z = seed;
+      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
+      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
+      s = z ^ (z >> 31);
+    }
+  }
+  double uniform() {  // [0, 1)
+    const std::uint64_t r = rotl(s_[1] * 5, 7) * 9, t = s_[1] << 17;
+    s_[2] ^= s_[0];
+    s_[3] ^= s_[1];
+    s_[1] ^= s_[2];
+    s_[0] ^= s_[3];
+    s_[2] ^= t;
+    s_[3] = rotl(s_[3], 45);
+    return static_cast<double>(r >> 11) * 0x1.0p-53;
+  }
+
+ private:
+  static std::uint64_t rotl(std::uint64_t x, int k) { return (x << k) | (x >> (64 - k)); }
+  std::uint64_t s_[4];
+};
+
+// A grid of cells of side 2R holding bead indices, to find overlaps in O(1).
+class OverlapGrid {
+ public:
+  explicit OverlapGrid(double radius) : r_(radius), inv_(1.0 / (2.0 * radius)) {}
+  // Index of a bead closer than 2R (times 1 - 1e-12) to x, or -1.
+  int overlapping(const Vec3& x, const std::vector<Vec3>& beads) const {
+    const double d2 = 4.0 * r_ * r_ * (1.0 - 1e-12);
+    const auto c = cell(x);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = cells_.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == cells_.end()) continue;
+          for (int j : it->second)
+            if ((beads[j] - x).squaredNorm() < d2) return j;
+        }
+    return -1;
+  }
+  // Calls f(j) for every bead j in the cells around x.
+  template <class F>
+  void for_each_near(const Vec3& x, const std::vector<Vec3>&, F&& f) const {
+    const auto c = cell(x);
+    for (int dx = -1; dx <= 1; ++dx)
+      for (int dy = -1; dy <= 1; ++dy)
+        for (int dz = -1; dz <= 1; ++dz) {
+          auto it = cells_.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
+          if (it == cells_.end()) continue;
+          for (int j : it->second) f(j);
+        }
+  }
+  void add(const Vec3& x, int index) {
+    const auto c = cell(x);
+    cells_[key(c[0], c[1], c[2])].push_back(index);
+  }
+
+ private:
+  std::array<std::int64_t, 3> cell(const Vec3& x) const {
+    return {static_cast<std::int64_t>(std::floor(x.x() * inv_)),
+            static_cast<std::int64_t>(std::floor(x.y() * inv_)),
+            static_cast<std::int64_t>(std::floor(x.z() * inv_))};
+  }
+  static std::uint64_t key(std::int64_t a, std::int64_t b, std::int64_t c) {
+    return (static_cast<std::uint64_t>(a & 0x1fffff) << 42) |
+           (static_cast<std::uint64_t>(b & 0x1fffff) << 21) | static_cast<std::uint64_t>(c & 0x1fffff);
+  }
+  double r_, inv_;
+  std::unordered_map<std::uint64_t, std::vector<int>> cells_;
+};
+
+Beads with_zero_motion(std::vector<Vec3> positions) {
+  Beads b;
+  b.velocity.assign(positions.size(), Vec3::Zero());
+  b.spin.assign(positions.size(), Vec3::Zero());
+  b.position = std::move(positions);
+  return b;
+}
+
+}  // namespace
+
+Beads random_packing(const Params& p) {
+  const double R = p.radius;
+  Vec3 lo, hi;
+  for (int a = 0; a < 3; ++a) {
+    lo[a] = p.box_min[a] + R;
+    hi[a] = p.box_max[a] - R;
+  }
+  const double box_volume = (p.box_max[0] - p.box_min[0]) * (p.box_max[1] - p.box_min[1]) *
+                            (p.box_max[2] - p.box_min[2]);
+  const double filled = static_cast<double>(p.count) * 4.0 / 3.0 * M_PI * R * R * R / box_volume;
+  auto too_many = [&](const std::string& why) {
+    std::ostringstream msg;
+    msg << "particles.count = " << p.count << ": the box cannot hold that many beads without overlap ("
+        << 100.0 * filled << " % of its volume; " << why << ")";
+    return InputError(msg.str());
+  };
+  // Random packings of spheres do not exceed 64 % (random close packing).
+  if (filled > 0.64) throw too_many("random packings stay below 64 %");
+  Rng rng(static_cast<std::uint64_t>(p.seed));
+  auto random_point = [&] {
+    Vec3 x;
+    for (int a = 0; a < 3; ++a) x[a] = lo[a] + (hi[a] - lo[a]) * rng.uniform();
+    return x;
+  };
+  // 1. Random sequential addition: each bead is tried at uniform random positions until it
+  //    overlaps none placed before. It jams near 38 % of the box's volume (less in a small box,
+  //    whose walls exclude more), and the paper's box is 32 % full, so the beads that find no place
+  //    in a few hundred tries are placed anywhere, and step 2 removes their overlaps.
+  const int tries = 500;
+  std::vector<Vec3> x;
+  x.reserve(static_cast<std::size_t>(p.count));
+  {
+    OverlapGrid grid(R);
+    for (long long k = 0; k < p.count; ++k) {
+      Vec3 c = random_point();
+      for (int t = 1; t < tries && grid.overlapping(c, x) >= 0; ++t) c = random_point();
+      grid.add(c, static_cast<int>(x.size()));
+      x.push_back(c);
+    }
+  }
+  // 2. Relaxation: push overlapping pairs apart (each by half the overlap, plus a margin) and
+  //    keep the centres in the box, until no two beads overlap.
+  const double margin = 1e-6 * R;
+  const int max_sweeps = 2000;
+  for (int sweep = 0;; ++sweep) {
+    OverlapGrid grid(R);
+    for (std::size_t k = 0; k < x.size(); ++k) grid.add(x[k], static_cast<int>(k));
+    bool any = false;
+    for (std::size_t i = 0; i < x.size(); ++i)
+      grid.for_each_near(x[i], x, [&](int j) {
+        if (j <= static_cast<int>(i)) return;
+        Vec3 d = x[i] - x[j];
+        double r = d.norm();
+        if (r >= 2.0 * R) return;
+        any = true;
+        if (r == 0.0) {
+          d = Vec3(1.0, 0.0, 0.0);
+          r = 1e-300;
+        }
+        const Vec3 push = (0.5 * (2.0 * R - r) + margin) * d / r;
+        x[i] = (x[i] + push).cwiseMax(lo).cwiseMin(hi);
+        x[j] = (x[j] - push).cwiseMax(lo).cwiseMin(hi);
+      });
+    if (!any) break;
+    if (sweep == max_sweeps)
+      throw too_many("still overlapping after " + std::to_string(max_sweeps) + " relaxation sweeps");
+  }
+  return with_zero_motion(std::move(x));
+}
+
+Beads read_bead_file(const std::string& path, double radius) {
+  std::ifstream in(path);
+  if (!in) throw InputError(path + ": cannot read the bead file");
+  const std::vector<std::string> known = {"x", "y", "z", "vx", "vy", "vz", "wx", "wy", "wz"};
+  std::vector<int> column_of;  // CSV column -> index in `known`
+  std::string line;
+  long long line_no = 0;
+  bool have_header = false;
+  Beads b;
+  OverlapGrid grid(radius);
+  auto fail = [&](const std::string& what) {
+    throw InputError(path + ":" + std::to_string(line_no) + ": " + what);
+  };
+  auto split = [](const std::string& s) {
+    std::vector<std::string> out;
+    std::string cell;
+    std::istringstream ss(s);
+    while (std::getline(ss, cell, ',')) {
+      const auto a = cell.find_first_not_of(" \t\r"), e = cell.find_last_not_of(" \t\r");
+      out.push_back(a == std::string::npos ? "" : cell.substr(a, e - a + 1));
+    }
+    if (!s.empty() && s.back() == ',') out.push_back("");
+    return out;
+  };
+  while (std::getline(in, line)) {
+    ++line_no;
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    if (line.find_first_not_of(" \t") == std::string::npos || line[line.find_first_not_of(" \t")] == '#')
+      continue;
+    const auto cells = split(line);
+    if (!have_header) {
+      std::vector<bool> seen(known.size(), false);
+      for (const auto& name : cells) {
+        int idx = -1;
+        for (std::size_t k = 0; k < known.size(); ++k)
+          if (name == known[k]) idx = static_cast<int>(k);
+        if (idx < 0) fail("unknown column '" + name + "' (columns are x,y,z,vx,vy,vz,wx,wy,wz)");
+        if (seen[idx]) fail("column '" + name + "' appears twice");
+        seen[idx] = true;
+        column_of.push_back(idx);
+      }
+      if (!seen[0] || !seen[1] || !seen[2]) fail("the header must name the columns x, y and z");
+      have_header = true;
+      continue;
+    }
+    if (cells.size() != column_of.size())
+      fail("expected " + std::to_string(column_of.size()) + " values, found " + std::to_string(cells.size()));
+    double v[9] = {0, 0, 0, 0, 0, 0, 0, 0, 0};
+    for (std::size_t c = 0; c < cells.size(); ++c) {
+      const char* s = cells[c].c_str();
+      char* end = nullptr;
+      const double value = std::strtod(s, &end);
+      if (cells[c].empty() || *end != '\0') fail("'" + cells[c] + "' is not a number (column " + known[column_of[c]] + ")");
+      if (!std::isfinite(value)) fail("'" + cells[c] + "' is not finite (column " + known[column_of[c]] + ")");
+      v[column_of[c]] = value;
+    }
+    const Vec3 x(v[0], v[1], v[2]);
+    const int other = grid.overlapping(x, b.position);
+    if (other >= 0)
+      fail("bead " + std::to_string(b.size()) + " overlaps bead " + std::to_string(other) +
+           " (centres closer than 2R = " + std::to_string(2.0 * radius) + " m)");
+    grid.add(x, static_cast<int>(b.size()));
+    b.position.push_back(x);
+    b.velocity.emplace_back(v[3], v[4], v[5]);
+    b.spin.emplace_back(v[6], v[7], v[8]);
+  }
+  if (!have_header) throw InputError(path + ": the bead file is empty (no header line)");
+  if (b.size() == 0) throw InputError(path + ": the bead file holds no bead");
+  return b;
+}
+
+Beads initial_beads(const Params& p) {
+  return p.file.empty() ? random_packing(p) : read_bead_file(p.file, p.radius);
+}
+
+}  // namespace vanedem

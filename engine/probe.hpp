@@ -1,0 +1,53 @@
+#pragma once
+// The probe (SPEC §4): a box fixed on the vane, x' in [x_p - w, x_p + w], z in [z_min, z_max],
+// touching the vane, where the bead-vane contacts give the effective friction (Eq. 7) and the
+// beads the sliding ratio (Eq. 8). An observer: it reads the simulation and changes nothing.
+#include <cmath>
+
+#include "simulation.hpp"
+
+namespace vanedem {
+
+struct ProbeReading {
+  double sum_tangential = 0.0;  // N, sum of |T|
+  double sum_normal = 0.0;      // N, sum of N
+  long long contacts = 0;
+  double sum_sliding_ratio = 0.0;  // sum over beads of Rs
+  long long sliding_ratio_beads = 0;
+};
+
+// Beads whose radial velocity relative to the vane is below this are left out of Rs.
+inline constexpr double kSlidingRatioMinSpeed = 1e-3;  // m/s
+
+// Sliding ratio of a bead on the vane: |x_dot + R w'_z| / |x_dot|, x_dot its radial velocity
+// relative to the vane, w'_z = w_z - Omega its spin about z relative to the vane: x_dot + R w'_z
+// is the radial velocity of its contact point relative to the vane (the paper's x_dot - R theta_dot).
+inline double sliding_ratio(double radial_velocity, double spin_z_relative, double radius) {
+  return std::fabs(radial_velocity + radius * spin_z_relative) / std::fabs(radial_velocity);
+}
+
+inline ProbeReading read_probe(const Simulation& sim) {
+  const Params& p = sim.params();
+  const double omega = sim.derived().omega;
+  const Vane::Frame frame = sim.vane().frame(sim.time());
+  ProbeReading r;
+  const auto& wall = sim.wall();
+  for (std::size_t k = 0; k < wall.size(); ++k) {
+    const WallContact& c = wall[k];
+    if (!c.touching || std::fabs(c.point.x() - p.probe_x_center) > p.probe_half_width ||
+        c.point.z() < p.probe_z_min || c.point.z() > p.probe_z_max)
+      continue;
+    r.sum_tangential += c.tangential;
+    r.sum_normal += c.normal;
+    ++r.contacts;
+    const Vec3& x = sim.beads().position[k];
+    const Vec3 v_rel = sim.beads().velocity[k] - sim.vane().velocity_at(x);
+    const double radial = v_rel.dot(frame.radial);
+    if (std::fabs(radial) < kSlidingRatioMinSpeed) continue;
+    r.sum_sliding_ratio += sliding_ratio(radial, sim.beads().spin[k].z() - omega, p.radius);
+    ++r.sliding_ratio_beads;
+  }
+  return r;
+}
+
+}  // namespace vanedem

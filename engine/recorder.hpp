@@ -1,0 +1,63 @@
+#pragma once
+// Records the time series and the snapshots of docs/output-format.md by observing the simulation
+// after every step. It reads the simulation and never changes it.
+#include <cstdint>
+#include <map>
+#include <string>
+#include <vector>
+
+#include "energy.hpp"
+#include "probe.hpp"
+#include "simulation.hpp"
+
+namespace vanedem {
+
+struct Series {
+  // One vector per /series dataset, in the order of the rows.
+  std::map<std::string, std::vector<double>> columns;
+  std::vector<double> pp_contacts, pp_sliding;  // [row][bin], row-major
+  std::size_t rows = 0;
+};
+
+struct Snapshots {
+  std::vector<double> time;
+  std::vector<Vec3> initial_position;            // [bead]
+  std::vector<double> position, velocity, spin;  // [snapshot][bead][3]
+  std::vector<std::int8_t> on_vane, left_vane;   // [snapshot][bead]
+  std::size_t count = 0;
+};
+
+class Recorder {
+ public:
+  explicit Recorder(const Simulation& sim);
+  void observe(const Simulation& sim);  // after every step (and once at t = 0)
+  void finish(const Simulation& sim);   // at the end: a last row if the last step was not one
+
+  const Series& series() const { return series_; }
+  const Snapshots& snapshots() const { return snapshots_; }
+  double mu_eff_mean() const;         // sum_steps sum|T| / sum_steps sum N
+  double sliding_ratio_mean() const;  // mean over (step, bead) pairs in the probe
+  long long beads_left() const { return beads_left_; }
+
+ private:
+  void write_row(const Simulation& sim);
+  void write_snapshot(const Simulation& sim);
+
+  long long last_row_step_ = -1;
+  long long steps_per_row_, steps_per_snapshot_;
+  std::size_t bins_;
+  TrapezoidSum vane_work_, gravity_work_, friction_loss_, damping_loss_;
+  // interval accumulators
+  long long interval_steps_ = 0;
+  double interval_T_ = 0, interval_N_ = 0, interval_contacts_ = 0, interval_rs_ = 0;
+  long long interval_rs_beads_ = 0;
+  std::vector<double> interval_pp_contacts_, interval_pp_sliding_;
+  // run accumulators
+  double total_T_ = 0, total_N_ = 0, total_rs_ = 0;
+  long long total_rs_beads_ = 0;
+  long long beads_left_ = 0;
+  Series series_;
+  Snapshots snapshots_;
+};
+
+}  // namespace vanedem

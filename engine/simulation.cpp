@@ -1,0 +1,179 @@
+#include "simulation.hpp"
+
+#include <cmath>
+#include <sstream>
+
+#include "integrator.hpp"
+
+namespace vanedem {
+namespace {
+constexpr double kSkinFraction = 0.4;       // Verlet skin, in bead radii
+// Overlap, in bead radii, that stops a run as blown up. Not 5 %: the paper's own run reaches
+// 7.7 % when the vane first meets the beads at rest (a single bead hit at the box's far edge,
+// 4.9 m/s, already compresses 0.57 v sqrt(m/Kn) = 4.8 % of R). An unstable step grows the
+// overlap without bound, so 25 % separates the two.
+constexpr double kBlowUpOverlap = 0.25;
+}  // namespace
+
+Simulation::Simulation(const Params& params, Beads beads)
+    : p_(params),
+      d_(derive(params)),
+      vane_{d_.omega, params.length, params.vane_z_min, params.vane_z_max},
+      beads_(std::move(beads)),
+      neighbours_(params.radius, kSkinFraction * params.radius),
+      blow_up_overlap_(kBlowUpOverlap * params.radius) {
+  const std::size_t n = beads_.size();
+  force_.assign(n, Vec3::Zero());
+  torque_.assign(n, Vec3::Zero());
+  wall_.assign(n, WallContact{});
+  left_.assign(n, 0);
+  if (!p_.rotations)
+    for (auto& w : beads_.spin) w.setZero();
+  predicted_velocity_ = beads_.velocity;
+  predicted_spin_ = beads_.spin;
+  pair_law_ = {p_.kn, d_.kt, d_.bn_pair, p_.mu_bead, p_.clamp_normal};
+  wall_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_wall, p_.clamp_normal};
+  tally_.pp_contacts.assign(p_.radial_bins, 0);
+  tally_.pp_sliding.assign(p_.radial_bins, 0);
+  compute_forces();
+}
+
+void Simulation::step() {
+  const double h = 0.5 * d_.dt;
+  kick(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
+  drift(beads_, d_.dt);
+  ++steps_;
+  time_ = static_cast<double>(steps_) * d_.dt;
+  // The velocity-dependent forces (dashpot, tangential increment) see the velocities predicted
+  // at the new time with the old forces, v + h F/m: the half-step velocity would lag by dt/2
+  // and make the restitution err by O(dt) (1-2 % at dt = tc/50), the prediction by O(dt^2).
+  predicted_velocity_ = beads_.velocity;
+  predicted_spin_ = beads_.spin;
+  kick(predicted_velocity_, predicted_spin_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
+  compute_forces();
+  kick(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
+  for (std::size_t k = 0; k < beads_.size(); ++k)
+    if (!std::isfinite(beads_.velocity[k].squaredNorm() + beads_.spin[k].squaredNorm()))
+      blow_up(static_cast<int>(k), "its velocity or spin is not finite");
+}
+
+void Simulation::compute_forces() {
+  tally_.vane_work = tally_.friction_loss = tally_.damping_loss = tally_.elastic_energy = 0.0;
+  std::fill(tally_.pp_contacts.begin(), tally_.pp_contacts.end(), 0);
+  std::fill(tally_.pp_sliding.begin(), tally_.pp_sliding.end(), 0);
+  const Vec3 weight = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);
+  for (std::size_t k = 0; k < beads_.size(); ++k) {
+    force_[k] = weight;
+    torque_[k].setZero();
+  }
+  pair_forces();
+  vane_forces();
+}
+
+void Simulation::pair_forces() {
+  for (std::size_t k = 0; k < beads_.size(); ++k)
+    if (!std::isfinite(beads_.position[k].squaredNorm()))
+      blow_up(static_cast<int>(k), "its position is not finite");
+  neighbours_.update(beads_.position);
+  const double R = p_.radius, contact2 = 4.0 * R * R;
+  const Vane::Frame frame = vane_.frame(time_);
+  const double bin_width = p_.length / static_cast<double>(p_.radial_bins);
+  const auto& x = beads_.position;
+  const auto& v = predicted_velocity_;
+  const auto& w = predicted_spin_;
+  for (BeadPair& pair : neighbours_.pairs()) {
+    const int i = pair.i, j = pair.j;
+    const Vec3 d = x[i] - x[j];
+    const double r2 = d.squaredNorm();
+    if (r2 >= contact2) {
+      if (pair.touching) {  // the contact opened: its spring's energy is released
+        tally_.friction_loss += 0.5 * d_.kt * pair.spring.squaredNorm();
+        pair.spring.setZero();
+        pair.touching = false;
+      }
+      continue;
+    }
+    const double r = std::sqrt(r2);
+    const Vec3 n = d / r;
+    const double overlap = 2.0 * R - r;
+    if (overlap > max_overlap_) {
+      max_overlap_ = overlap;
+      if (overlap > blow_up_overlap_) blow_up(i, "it overlaps bead " + std::to_string(j));
+    }
+    const Vec3 u = v[i] - v[j] - R * (w[i] + w[j]).cross(n);
+    const Vec3 spring = pair.touching ? carry_spring_to_plane(pair.spring, n) : Vec3::Zero();
+    const ContactForce c = contact_force(pair_law_, {overlap, n, u, spring}, d_.dt);
+    pair.spring = c.spring;
+    pair.touching = true;
+    force_[i] += c.force;
+    force_[j] -= c.force;
+    const Vec3 tau = -R * n.cross(c.force);
+    torque_[i] += tau;
+    torque_[j] += tau;
+    tally_.friction_loss += c.friction_loss;
+    tally_.damping_loss += c.damping_loss;
+    tally_.elastic_energy += c.elastic_energy;
+    const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
+    if (xc >= 0.0 && xc < p_.length) {
+      const auto bin = std::min<long long>(static_cast<long long>(xc / bin_width), p_.radial_bins - 1);
+      ++tally_.pp_contacts[bin];
+      if (c.sliding) ++tally_.pp_sliding[bin];
+    }
+  }
+}
+
+void Simulation::vane_forces() {
+  const double R = p_.radius;
+  const Vane::Frame frame = vane_.frame(time_);
+  const Vec3& n = frame.normal;
+  for (std::size_t k = 0; k < beads_.size(); ++k) {
+    const Vec3& x = beads_.position[k];
+    const Vec3 q = frame.to_vane(x);
+    if (vane_.beyond(q)) left_[k] = 1;
+    WallContact& wc = wall_[k];
+    if (!vane_.touches(q, R)) {
+      if (wc.touching) tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
+      wc = WallContact{};
+      continue;
+    }
+    const double overlap = R - q.y();
+    if (overlap > max_overlap_) {
+      max_overlap_ = overlap;
+      if (overlap > blow_up_overlap_) blow_up(static_cast<int>(k), "it overlaps the vane");
+    }
+    const Vec3 contact = x - q.y() * n;  // lab frame, on the vane's plane
+    const Vec3 vane_velocity = vane_.velocity_at(contact);
+    const Vec3 u = predicted_velocity_[k] - R * predicted_spin_[k].cross(n) - vane_velocity;
+    // The spring turns with the vane: it is kept in vane-frame components (the paper's rotation matrix).
+    const Vec3 spring = wc.touching ? frame.to_lab(wc.spring) : Vec3::Zero();
+    const ContactForce c = contact_force(wall_law_, {overlap, n, u, spring}, d_.dt);
+    force_[k] += c.force;
+    torque_[k] += -R * n.cross(c.force);
+    tally_.vane_work += c.force.dot(vane_velocity) * d_.dt;
+    tally_.friction_loss += c.friction_loss;
+    tally_.damping_loss += c.damping_loss;
+    tally_.elastic_energy += c.elastic_energy;
+    Vec3 s = frame.to_vane(c.spring);
+    s.y() = 0.0;
+    wc = WallContact{true, c.normal, c.tangential, s, Vec3(q.x(), 0.0, q.z())};
+  }
+}
+
+void Simulation::blow_up(int bead, const std::string& what) const {
+  std::ostringstream msg;
+  msg.precision(6);
+  const Vec3& x = beads_.position[bead];
+  const Vec3& v = beads_.velocity[bead];
+  const Vec3& w = beads_.spin[bead];
+  msg << "the run blew up at step " << steps_ << " (t = " << time_ << " s): bead " << bead << " "
+      << what;
+  if (max_overlap_ > blow_up_overlap_)
+    msg << " by " << 100.0 * max_overlap_ / p_.radius << " % of R (limit "
+        << 100.0 * blow_up_overlap_ / p_.radius << " %)";
+  msg << "; position (" << x.x() << ", " << x.y() << ", " << x.z() << ") m, velocity (" << v.x()
+      << ", " << v.y() << ", " << v.z() << ") m/s, spin (" << w.x() << ", " << w.y() << ", "
+      << w.z() << ") rad/s (lab frame)";
+  throw BlowUp(msg.str());
+}
+
+}  // namespace vanedem

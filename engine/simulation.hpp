@@ -1,0 +1,81 @@
+#pragma once
+// One simulation: the beads, the vane, the forces between them and the time stepping.
+// Measurements read what it exposes and never change it.
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+#include "beads.hpp"
+#include "contact_law.hpp"
+#include "neighbour_list.hpp"
+#include "params.hpp"
+#include "vane.hpp"
+
+namespace vanedem {
+
+// A bead's contact with the vane at the last force evaluation.
+struct WallContact {
+  bool touching = false;
+  double normal = 0.0;      // N, signed normal force
+  double tangential = 0.0;  // N, |T|
+  Vec3 spring{0, 0, 0};     // m, tangential spring in vane-frame components (its y is 0)
+  Vec3 point{0, 0, 0};      // m, contact point, vane frame
+};
+
+// What one force evaluation produced besides the forces (energies in J).
+struct StepTally {
+  double vane_work = 0.0;      // work of the vane on the beads over this step, F.(Omega x r_c) dt
+  double friction_loss = 0.0;  // Coulomb sliding loss over this step
+  double damping_loss = 0.0;   // normal dashpot loss over this step
+  double elastic_energy = 0.0; // stored in all contacts now
+  std::vector<long long> pp_contacts, pp_sliding;  // bead-bead contacts per radial bin, and sliding ones
+};
+
+// The run blew up: NaN, or an overlap over 5 % of R.
+class BlowUp : public std::runtime_error {
+ public:
+  using std::runtime_error::runtime_error;
+};
+
+class Simulation {
+ public:
+  Simulation(const Params& params, Beads beads);
+
+  void step();  // advance by one time step
+
+  double time() const { return time_; }
+  long long steps() const { return steps_; }
+  const Params& params() const { return p_; }
+  const Derived& derived() const { return d_; }
+  const Vane& vane() const { return vane_; }
+  const Beads& beads() const { return beads_; }
+  const std::vector<WallContact>& wall() const { return wall_; }
+  const std::vector<char>& left_vane() const { return left_; }
+  const StepTally& tally() const { return tally_; }
+  const NeighbourList& neighbours() const { return neighbours_; }
+  double max_overlap() const { return max_overlap_; }  // m, largest overlap seen so far
+
+ private:
+  void compute_forces();
+  void pair_forces();
+  void vane_forces();
+  [[noreturn]] void blow_up(int bead, const std::string& what) const;
+
+  Params p_;
+  Derived d_;
+  Vane vane_;
+  Beads beads_;
+  std::vector<Vec3> force_, torque_;
+  std::vector<Vec3> predicted_velocity_, predicted_spin_;  // at the time of the force evaluation
+  std::vector<WallContact> wall_;
+  std::vector<char> left_;
+  NeighbourList neighbours_;
+  ContactParams pair_law_, wall_law_;
+  StepTally tally_;
+  double time_ = 0.0;
+  long long steps_ = 0;
+  double max_overlap_ = 0.0;
+  double blow_up_overlap_;  // m
+};
+
+}  // namespace vanedem

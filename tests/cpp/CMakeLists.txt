@@ -1,0 +1,23 @@
+find_package(GTest REQUIRED)
+
+set(VANEDEM_TESTS
+  test_contact_law
+  test_vane
+  test_restitution
+  test_rolling
+  test_single_bead_vane
+  test_energy_ledger
+  test_neighbour_list
+  test_packing
+  test_determinism
+  test_input_errors
+)
+foreach(t ${VANEDEM_TESTS})
+  add_executable(${t} ${t}.cpp)
+  target_link_libraries(${t} PRIVATE vanedem_core GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${t} PRIVATE
+    VANEDEM_BINARY="$<TARGET_FILE:vanedem>"
+    VANEDEM_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+  add_dependencies(${t} vanedem)
+  add_test(NAME ${t} COMMAND ${t})
+endforeach()

@@ -1,0 +1,42 @@
+// The energy ledger of SPEC §4 on the 1500-bead paper run:
+// W_vane + W_gravity = dE_trans + dE_rot + E_elastic + E_friction + E_damping at every row,
+// each term measured on its own (kinetic energies from the velocities, elastic from the springs,
+// losses from the contact law, works from forces and velocities).
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "config.hpp"
+#include "packing.hpp"
+#include "recorder.hpp"
+#include "simulation.hpp"
+
+using namespace vanedem;
+
+TEST(EnergyLedger, ClosesOnThePaperRun) {
+  const Experiment ex = load_experiment(VANEDEM_SOURCE_DIR "/experiments/paper.toml", {"output.snapshot_interval=0"});
+  Simulation sim(ex.params, initial_beads(ex.params));
+  Recorder rec(sim);
+  rec.observe(sim);
+  while (rec.beads_left() < static_cast<long long>(sim.beads().size()) && sim.time() < 0.5) {
+    sim.step();
+    rec.observe(sim);
+  }
+  rec.finish(sim);
+  const auto& c = rec.series().columns;
+  const std::size_t last = rec.series().rows - 1;
+  const double work_end = c.at("W_vane")[last] + c.at("W_gravity")[last];
+  ASSERT_GT(work_end, 100.0);  // J: the vane flings 1500 beads of 0.2 g to tens of m/s
+  double worst = 0;
+  for (std::size_t r = 0; r <= last; ++r) {
+    const double work = c.at("W_vane")[r] + c.at("W_gravity")[r];
+    const double energy = c.at("E_trans")[r] - c.at("E_trans")[0] + c.at("E_rot")[r] - c.at("E_rot")[0] +
+                          c.at("E_elastic")[r] + c.at("E_friction")[r] + c.at("E_damping")[r];
+    worst = std::max(worst, std::fabs(work - energy) / work_end);
+  }
+  EXPECT_LT(worst, 1e-4);
+  // Every term is there: the losses are not negligible, so the balance tests them.
+  EXPECT_GT(c.at("E_friction")[last], 0.005 * work_end);
+  EXPECT_GT(c.at("E_damping")[last], 0.0005 * work_end);
+  EXPECT_GT(c.at("E_rot")[last], 0.01 * work_end);
+}

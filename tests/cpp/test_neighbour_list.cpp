@@ -1,0 +1,60 @@
+// The Verlet list against brute force: every pair closer than 2R is in it, whatever the motion
+// since the last build, as long as the list is updated.
+#include <gtest/gtest.h>
+
+#include <random>
+#include <set>
+
+#include "neighbour_list.hpp"
+
+using namespace vanedem;
+
+namespace {
+std::set<std::pair<int, int>> brute_force(const std::vector<Vec3>& x, double cutoff) {
+  std::set<std::pair<int, int>> out;
+  for (int i = 0; i < static_cast<int>(x.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(x.size()); ++j)
+      if ((x[i] - x[j]).norm() < cutoff) out.insert({i, j});
+  return out;
+}
+}  // namespace
+
+TEST(NeighbourList, HoldsEveryContactAsBeadsMove) {
+  const double R = 0.003, skin = 0.4 * R;
+  std::mt19937 rng(7);
+  std::uniform_real_distribution<double> box(-0.05, 0.05), kick(-1.0, 1.0);
+  std::vector<Vec3> x(1200), v(1200);
+  for (auto& p : x) p = Vec3(box(rng), box(rng), 0.3 * box(rng));  // dense enough for many contacts
+  for (auto& u : v) u = Vec3(kick(rng), kick(rng), kick(rng));
+  NeighbourList list(R, skin);
+  int rebuilds = 0;
+  for (int step = 0; step < 200; ++step) {
+    rebuilds += list.update(x) ? 1 : 0;
+    std::set<std::pair<int, int>> listed;
+    for (const auto& p : list.pairs()) {
+      ASSERT_LT(p.i, p.j);
+      listed.insert({p.i, p.j});
+    }
+    for (const auto& c : brute_force(x, 2 * R)) ASSERT_TRUE(listed.count(c)) << "step " << step;
+    for (std::size_t k = 0; k < x.size(); ++k) x[k] += 1e-4 * v[k];  // up to 0.06 R per step
+  }
+  EXPECT_GT(rebuilds, 1);
+  EXPECT_LT(rebuilds, 200);
+}
+
+TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
+  const double R = 0.003;
+  std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(1.9 * R, 0, 0), Vec3(10 * R, 0, 0)};
+  NeighbourList list(R, 0.4 * R);
+  list.update(x);
+  ASSERT_EQ(list.pairs().size(), 1u);
+  list.pairs()[0].spring = Vec3(0, 1e-6, 0);
+  list.pairs()[0].touching = true;
+  x[2] = Vec3(2.5 * R, 0, 0);  // moves far: forces a rebuild that adds the pair (1, 2)
+  ASSERT_TRUE(list.update(x));
+  ASSERT_EQ(list.pairs().size(), 2u);
+  EXPECT_EQ(list.pairs()[0].j, 1);
+  EXPECT_TRUE(list.pairs()[0].touching);
+  EXPECT_EQ(list.pairs()[0].spring, Vec3(0, 1e-6, 0));
+  EXPECT_FALSE(list.pairs()[1].touching);
+}

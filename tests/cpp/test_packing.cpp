@@ -1,0 +1,33 @@
+// The initial packing (SPEC §2): whole beads in the box, no two overlapping, the same seed giving
+// the same packing.
+#include <gtest/gtest.h>
+
+#include "packing.hpp"
+
+using namespace vanedem;
+
+TEST(Packing, PaperBoxHoldsWholeBeadsWithoutOverlap) {
+  const Params p;  // 1500 beads in 33 R x 23 R x 26 R
+  const Beads b = random_packing(p);
+  ASSERT_EQ(b.size(), 1500u);
+  const double R = p.radius;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(b.position[i][a], p.box_min[a] + R - 1e-15);
+      EXPECT_LE(b.position[i][a], p.box_max[a] - R + 1e-15);
+    }
+    for (std::size_t j = i + 1; j < b.size(); ++j) ASSERT_GE((b.position[i] - b.position[j]).norm(), 2 * R);
+    EXPECT_EQ(b.velocity[i], Vec3::Zero());
+    EXPECT_EQ(b.spin[i], Vec3::Zero());
+  }
+}
+
+TEST(Packing, SeedDeterminesThePacking) {
+  Params p;
+  p.count = 200;
+  const Beads a = random_packing(p), b = random_packing(p);
+  p.seed = 2;
+  const Beads c = random_packing(p);
+  EXPECT_EQ(a.position, b.position);
+  EXPECT_NE(a.position, c.position);
+}

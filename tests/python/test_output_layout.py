@@ -1,0 +1,103 @@
+"""The engine's HDF5 output against docs/output-format.md: every dataset and attribute the
+document lists exists with the documented shape, and the values obey identities that follow from
+their definitions (not from earlier output)."""
+import math
+import subprocess
+from pathlib import Path
+
+import h5py
+import numpy as np
+import pytest
+
+REPO = Path(__file__).resolve().parents[2]
+ENGINE = REPO / "build" / "bin" / "vanedem"
+
+SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_contacts", "probe_sliding_ratio",
+             "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping", "W_vane", "W_gravity",
+             "x_mean", "beads_on_vane", "beads_left"]
+ROOT_ATTRS = ["contact.kt_resolved", "contact.bn_pair", "contact.bn_wall", "run.dt_resolved",
+              "run.contact_time", "particles.mass", "omega", "bead_count", "steps", "end_time",
+              "end_reason", "mu_eff_mean", "sliding_ratio_mean", "wall_time", "experiment_file",
+              "experiment_toml", "overrides", "engine_version", "source_revision"]
+
+
+def dt(f):
+    return f.attrs["run.dt_resolved"]
+
+
+@pytest.fixture(scope="module")
+def run_file(tmp_path_factory):
+    if not ENGINE.exists():
+        pytest.skip(f"{ENGINE} is not built (make engine)")
+    out = tmp_path_factory.mktemp("layout") / "run.h5"
+    # 300 beads for 30 ms: the impact and the flow along the vane through the probe.
+    subprocess.run([str(ENGINE), "run", str(REPO / "experiments" / "paper.toml"),
+                    "--set", "particles.count=300", "--set", "run.duration=0.03",
+                    "--set", "output.snapshot_interval=0.002", "--set", "output.radial_bins=4",
+                    "-o", str(out), "--quiet"], check=True)
+    with h5py.File(out, "r") as f:
+        yield f
+
+
+def test_series_datasets_and_shapes(run_file):
+    s = run_file["series"]
+    rows = s["time"].shape[0]
+    # A row every round(interval / dt) steps from t = 0, and one at the last step.
+    steps, every = round(0.03 / dt(run_file)), round(1e-4 / dt(run_file))
+    assert rows == steps // every + 1 + (1 if steps % every else 0)
+    for name in SERIES_1D:
+        assert s[name].shape == (rows,), name
+        assert s[name].dtype == np.float64, name
+    for name in ["pp_contacts", "pp_sliding"]:
+        assert s[name].shape == (rows, 4), name
+    assert np.all(np.diff(s["time"][:]) > 0)
+    omega = 500 * 2 * math.pi / 60
+    np.testing.assert_allclose(s["theta"][:], omega * s["time"][:], rtol=1e-12)
+    assert np.all(s["pp_sliding"][:] <= s["pp_contacts"][:])
+
+
+def test_snapshots_datasets_and_shapes(run_file):
+    snap = run_file["snapshots"]
+    k, n = snap["time"].shape[0], 300
+    assert k == round(0.03 / dt(run_file)) // round(0.002 / dt(run_file)) + 1
+    assert snap["id"].shape == (n,)
+    assert snap["initial_position"].shape == (n, 3)
+    for name in ["position", "velocity", "spin"]:
+        assert snap[name].shape == (k, n, 3), name
+    for name in ["on_vane", "left_vane"]:
+        assert snap[name].shape == (k, n), name
+    # At t = 0 the vane frame is the lab frame and the beads are at rest in the lab, so their
+    # velocity relative to the vane is -Omega z x r, in vane-frame components.
+    omega = run_file.attrs["omega"]
+    r = snap["position"][0]
+    expected = np.stack([omega * r[:, 1], -omega * r[:, 0], np.zeros(n)], axis=1)
+    np.testing.assert_allclose(snap["velocity"][0], expected, atol=1e-12)
+    np.testing.assert_array_equal(snap["position"][0], snap["initial_position"][:])
+    # The initial box, SPEC §2: x in [0, 33 R], y in [0, 23 R], z in [0, 26 R], whole beads.
+    R = 0.003
+    assert np.all(r >= R - 1e-12) and np.all(r <= np.array([33, 23, 26]) * R - R + 1e-12)
+
+
+def test_root_attributes(run_file):
+    a = run_file.attrs
+    for name in ROOT_ATTRS:
+        assert name in a, name
+    assert a["contact.mu_wall"] == 0.2 and a["vane.rpm"] == 500.0
+    assert a["bead_count"] == 300
+    # Kt from the Poisson ratio, m from the density: SPEC §3 by hand.
+    assert a["contact.kt_resolved"] == pytest.approx(2 * (1 - 0.3) / (2 - 0.3) * 75e3, rel=1e-12)
+    assert a["particles.mass"] == pytest.approx(4 / 3 * math.pi * 0.003**3 * 1768, rel=1e-12)
+    assert a["run.dt_resolved"] == pytest.approx(a["run.contact_time"] / 50, rel=1e-12)
+    assert "particles.count=300" in a["overrides"]
+    assert "[contact]" in a["experiment_toml"]
+    assert a["end_reason"] == "duration"
+
+
+def test_mu_eff_mean_is_the_force_weighted_mean(run_file):
+    """mu_eff_mean = sum_t sum|T| / sum_t sum N; the series holds interval means, so the same ratio
+    follows from the series weighted by the number of steps in each interval."""
+    s = run_file["series"]
+    steps = np.concatenate([[1], np.round(np.diff(s["time"][:]) / dt(run_file))])
+    T, N = (steps * s["probe_sum_T"][:]).sum(), (steps * s["probe_sum_N"][:]).sum()
+    assert N > 0
+    assert run_file.attrs["mu_eff_mean"] == pytest.approx(T / N, rel=1e-9)
