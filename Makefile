@@ -35,7 +35,7 @@ $(BUILD)/CMakeCache.txt: CMakeLists.txt tests/cpp/CMakeLists.txt | $(DEPS_STAMP)
 # cmake decides what to rebuild; the binary's time stamp changes only when it is relinked, so runs
 # that depend on it are redone only when the engine changed.
 $(BUILD)/bin/vanedem: $(BUILD)/CMakeCache.txt FORCE
-	@set -o pipefail; cmake --build $(BUILD) -j $(JOBS) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^make\[" || true; }
+	@set -o pipefail; cmake --build $(BUILD) -j $(JOBS) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^g?make\[" || true; }
 	@test -x $@
 
 ifneq ($(BUILD),build)

@@ -3,6 +3,8 @@
 // bead has moved more than skin/2 since the last build, so that the cost of a step grows
 // linearly with the number of beads. Each pair carries its contact history (the tangential
 // spring) from one build to the next.
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -11,7 +13,7 @@
 namespace vanedem {
 
 struct BeadPair {
-  int i, j;              // i < j
+  int i, j;              // i < j (the list holds each pair once, in no particular order)
   Vec3 spring{0, 0, 0};  // m, accumulated tangential displacement, lab frame
   bool touching = false;
 };
@@ -27,15 +29,17 @@ class NeighbourList {
 
  private:
   void build(const std::vector<Vec3>& positions);
-  double cutoff_, half_skin2_, cell_;
+  std::size_t slot(std::uint64_t key) const;  // the table slot of a cell key (or the empty slot for it)
+  double cutoff_, half_skin2_, cell_size_;
   std::vector<BeadPair> pairs_, old_pairs_;
+  std::vector<int> start_, old_start_;  // pairs_[start_[i] .. start_[i+1]) were found from bead i
   std::vector<Vec3> built_at_;
   // hashed cell grid
-  std::vector<std::uint64_t> cell_key_;
-  std::vector<int> order_;
-  std::vector<std::int64_t> table_key_;
-  std::vector<int> table_start_, table_end_;
-  std::vector<int> candidates_;
+  std::vector<std::array<std::int64_t, 3>> cell_;
+  std::vector<std::uint64_t> table_key_;
+  std::vector<int> table_start_, table_count_, members_;
+  std::vector<std::size_t> bead_slot_;
+  std::size_t mask_ = 0;
   long long builds_ = 0;
 };
 

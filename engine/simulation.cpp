@@ -7,7 +7,7 @@
 
 namespace vanedem {
 namespace {
-constexpr double kSkinFraction = 0.4;       // Verlet skin, in bead radii
+constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (fastest of 0.3-1.0 R on the paper run)
 // Overlap, in bead radii, that stops a run as blown up. Not 5 %: the paper's own run reaches
 // 7.7 % when the vane first meets the beads at rest (a single bead hit at the box's far edge,
 // 4.9 m/s, already compresses 0.57 v sqrt(m/Kn) = 4.8 % of R). An unstable step grows the
@@ -127,10 +127,11 @@ void Simulation::vane_forces() {
   const Vane::Frame frame = vane_.frame(time_);
   const Vec3& n = frame.normal;
   for (std::size_t k = 0; k < beads_.size(); ++k) {
+    if (left_[k]) continue;  // beyond the vane's tip or edges for good: no contact, and none to release
     const Vec3& x = beads_.position[k];
     const Vec3 q = frame.to_vane(x);
-    if (vane_.beyond(q)) left_[k] = 1;
     WallContact& wc = wall_[k];
+    if (vane_.beyond(q)) left_[k] = 1;
     if (!vane_.touches(q, R)) {
       if (wc.touching) tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
       wc = WallContact{};

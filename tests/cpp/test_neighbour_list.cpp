@@ -35,6 +35,7 @@ TEST(NeighbourList, HoldsEveryContactAsBeadsMove) {
       ASSERT_LT(p.i, p.j);
       listed.insert({p.i, p.j});
     }
+    ASSERT_EQ(listed.size(), list.pairs().size()) << "a pair is listed twice";
     for (const auto& c : brute_force(x, 2 * R)) ASSERT_TRUE(listed.count(c)) << "step " << step;
     for (std::size_t k = 0; k < x.size(); ++k) x[k] += 1e-4 * v[k];  // up to 0.06 R per step
   }
@@ -53,8 +54,15 @@ TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
   x[2] = Vec3(2.5 * R, 0, 0);  // moves far: forces a rebuild that adds the pair (1, 2)
   ASSERT_TRUE(list.update(x));
   ASSERT_EQ(list.pairs().size(), 2u);
-  EXPECT_EQ(list.pairs()[0].j, 1);
-  EXPECT_TRUE(list.pairs()[0].touching);
-  EXPECT_EQ(list.pairs()[0].spring, Vec3(0, 1e-6, 0));
-  EXPECT_FALSE(list.pairs()[1].touching);
+  for (const BeadPair& p : list.pairs()) {
+    if (p.i == 0 && p.j == 1) {
+      EXPECT_TRUE(p.touching);
+      EXPECT_EQ(p.spring, Vec3(0, 1e-6, 0));
+    } else {
+      EXPECT_EQ(p.i, 1);
+      EXPECT_EQ(p.j, 2);
+      EXPECT_FALSE(p.touching);
+      EXPECT_EQ(p.spring, Vec3::Zero());
+    }
+  }
 }
