@@ -112,14 +112,14 @@ def check_c2(runs) -> Verdict:
 # ------------------------------------------------------------------------------ C3 (fig. 5)
 
 def fluctuations(runs):
-    """Relative fluctuation of μeff(t) (1 ms blocks, populated probe) per μ, averaged over the
-    packings: dict μ -> (σ/mean, max |μ − mean|/mean)."""
+    """Relative fluctuations of μeff(t) (1 ms blocks, populated probe) per μ, averaged over the
+    packings: dict μ -> (σ/mean, max |μ − mean|/mean, fast σ/mean)."""
     free = [(r, d) for r, d in runs if r.value("run.rotations") is True]
     out = {}
     for mu, values in vd.ensemble(free, ["contact.mu_wall"],
                                   lambda d: vd.relative_fluctuation(*vd.mu_eff_series(d)[1:])).items():
         arr = np.array(values, dtype=float)
-        out[float(mu[0])] = (float(np.nanmean(arr[:, 0])), float(np.nanmean(arr[:, 1])))
+        out[float(mu[0])] = tuple(float(np.nanmean(arr[:, i])) for i in range(3))
     return out
 
 
@@ -127,19 +127,21 @@ def check_c3(runs) -> Verdict:
     fl = fluctuations(runs)
     low = [v for mu, v in fl.items() if mu <= 0.2]
     high = [v for mu, v in fl.items() if mu > 0.2]
-    low_std = max(v[0] for v in low)
-    high_std = max(v[0] for v in high)
-    high_max = max(v[1] for v in high)
+    low_std, low_fast = max(v[0] for v in low), max(v[2] for v in low)
+    high_max, high_fast = max(v[1] for v in high), max(v[2] for v in high)
     parts = {
         # "These fluctuations are very weak for values of μ smaller or equal to 0.2" (§4).
         "σ/mean ≤ 5 % for every μ ≤ 0.2": low_std <= 0.05,
-        # "much more important, as much as 30 % in relative value" (§4): excursions >= 15 %,
-        # and a σ at least twice the largest of the low-μ runs.
-        "some μ > 0.2 with excursions ≥ 15 % and σ ≥ 2 × the low-μ σ":
-            high_max >= 0.15 and high_std >= 2 * low_std,
+        # "much more important, as much as 30 % in relative value" (§4): excursions >= 15 %
+        # at some μ > 0.2,
+        "excursions ≥ 15 % at some μ > 0.2": high_max >= 0.15,
+        # and fast fluctuations (not only the slow drift) at least 3 times those at μ <= 0.2.
+        "fast σ at some μ > 0.2 ≥ 3 × the largest at μ ≤ 0.2": high_fast >= 3 * low_fast,
     }
-    numbers = {"σ/mean, max excursion per μ": fl, "largest σ/mean at μ ≤ 0.2": low_std,
-               "largest σ/mean at μ > 0.2": high_std, "largest excursion at μ > 0.2": high_max}
+    numbers = {"σ/mean, max excursion, fast σ/mean per μ": fl,
+               "largest σ/mean at μ ≤ 0.2": low_std, "largest fast σ/mean at μ ≤ 0.2": low_fast,
+               "largest excursion at μ > 0.2": high_max,
+               "largest fast σ/mean at μ > 0.2": high_fast}
     return Verdict("C3", all(parts.values()), numbers, parts)
 
 
@@ -286,21 +288,30 @@ def check_c7(runs, saturated_from: float = 0.4) -> Verdict:
 
 def check_c8(runs) -> Verdict:
     h = vd.ensemble_inertial(runs)
-    I = vd.finite_mean(vd.finite_mean(h["I"], axis=0), axis=1)   # ensemble and layer mean [K]
+    I = vd.finite_mean(h["I"], axis=0)                     # ensemble mean [K, layers]
     theta = h["theta"][0]
-    finite = np.nonzero(np.isfinite(I))[0]
-    third = max(len(finite) // 3, 1)
-    early = float(np.median(I[finite[:third]]))
-    late = float(np.median(I[finite[-third:]]))
+    early, late, spans = [], [], []
+    for i in range(I.shape[1]):
+        finite = np.nonzero(np.isfinite(I[:, i]))[0]
+        third = max(len(finite) // 3, 1)
+        early.append(float(np.median(I[finite[:third], i])))
+        late.append(float(np.median(I[finite[-third:], i])))
+        spans.append((float(theta[finite[0]]), float(theta[finite[-1]])))
+    late_level = float(np.median(late))
     parts = {
-        # "The inertial number I decreases as a function of time" (§3.2): the median of the
-        # last third of the record below that of the first third.
-        "I decreases (late median < early median)": late < early,
-        # "converges towards a value around I ≈ 0.01" (§3.2): late median within a factor 3.
-        "late I within 0.01 × 3^±1": 0.01 / 3 <= late <= 0.03,
+        # "The inertial number I decreases as a function of time" (§3.2): in every layer, the
+        # median over the last third of its record below that over the first third.
+        "I decreases in every layer (late median < early median)":
+            all(l < e for e, l in zip(early, late)),
+        # "converges towards a value around I ≈ 0.01" (§3.2): the late medians (median over the
+        # layers) within a factor 3 of 0.01.
+        "late I within 0.01 × 3^±1": 0.01 / 3 <= late_level <= 0.03,
     }
-    numbers = {"early I (median, first third)": early, "late I (median, last third)": late,
-               "Ωt range of the record (rad)": (float(theta[finite[0]]), float(theta[finite[-1]]))}
+    layers = [f"y = {y:g} R" for y in vd.LAYER_Y]
+    numbers = {"early I (median, first third) per layer": dict(zip(layers, early)),
+               "late I (median, last third) per layer": dict(zip(layers, late)),
+               "late I, median over layers": late_level,
+               "Ωt span of each layer's record (rad)": dict(zip(layers, spans))}
     return Verdict("C8", all(parts.values()), numbers, parts)
 
 

@@ -27,6 +27,9 @@ def main():
             grid = np.linspace(0, mu.max(), 200)
             ax.plot(grid, fit(grid), color="C0", alpha=0.5, linewidth=0.8,
                     label=f"piecewise-linear fit, μ* = {fit.knee:.2f}")
+    single = 1 / (7 * np.sqrt(5 / 7))
+    ax.axhline(single, color="C3", linestyle=":", linewidth=0.8,
+               label=f"one bead rolling without sliding: T/N = {single:.3f}")
     top = max(ax.get_xlim()[1], 0.85)
     ax.plot([0, top], [0, top], color="0.5", linewidth=0.8, linestyle=":", label="μeff = μ")
     p = runs[0][1]

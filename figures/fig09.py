@@ -18,6 +18,10 @@ def main():
         r, dr, _ = stats.mean_ci(rs_groups[key])
         ax.errorbar(r, m, xerr=dr, yerr=dm, color=colour, marker="o", capsize=2,
                     label=f"μ = {key[0]:g}")
+    single = 1 / (7 * np.sqrt(5 / 7))
+    ax.plot([0], [single], marker="*", markersize=9, color="C3", linestyle="none",
+            label=f"one bead rolling: T/N = 1/(7√(5/7)) = {single:.3f}")
+    ax.axhline(0.33, color="0.5", linestyle=":", linewidth=0.8, label="paper's saturation 0.33")
     p = runs[0][1]
     ax.set_xlabel(r"mean sliding ratio $R_s = \langle|\dot x - R\dot\theta| / |\dot x|\rangle$")
     ax.set_ylabel(r"mean effective friction $\mu_\mathrm{eff}$")

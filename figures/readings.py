@@ -50,7 +50,57 @@ def reading(claim: str, verdict) -> str:
     """Physical reading of a claim the runs do not reproduce ('' when it holds)."""
     if verdict.holds:
         return ""
-    return READINGS.get(claim, "")
+    write = READINGS.get(claim)
+    return write(verdict.numbers) if write else ""
 
 
-READINGS: dict[str, str] = {}
+def _c1(n):
+    return (
+        f"The transition is there: μeff follows μ (slope {n['slope below μ*']:.2f}) up to "
+        f"μ* = {n['μ*']:.2f}, where the beads at the wall start to roll (fig. 9: Rs falls from "
+        "about 0.9 to 0.1 between μ = 0.05 and 0.4). But above μ* the slope only falls to "
+        f"{n['slope above μ*']:.2f}: μeff keeps growing with μ instead of saturating. A bead "
+        "rolling alone on the vane needs only T/N = 1/(7λ) = 0.17, the value μeff(t) falls to at "
+        "the end of each run when the flow has thinned out to single beads (fig. 5). In the dense "
+        "flow the rolling of the first layer is frustrated: the second layer spins the other way "
+        "(fig. 7) and its contacts brake the first layer's spin, so a bead that rolls without "
+        "sliding needs a larger wall friction, which a stuck contact supplies up to μN. Raising μ "
+        "lets more of these frustrated contacts stay stuck with a larger T, so μeff rises with μ "
+        "while Rs goes to 0. The paper's plateau at 0.3 is not reproduced by this contact law; "
+        "the ratio μ* and the change of slope are. (μeff is slightly above μ at small μ, by about "
+        "2 %: the normal force of Eq. 1 goes negative at the end of a collision and lowers ΣN.)")
+
+
+def _c4(n):
+    return (
+        f"Rs does fall with μ (rank correlation {n['Spearman ρ(μ, Rs)']:.2f}), down to "
+        f"{n['smallest Rs']:.3f} at μ = {n['at μ']:g}, but μeff there is {n['μeff there']:.2f}, "
+        "not 0.33: with every bead at the wall rolling, μeff is set by how much the neighbours "
+        "brake the rolling (see C1), and that grows with μ.")
+
+
+def _c8(n):
+    late = n["late I, median over layers"]
+    return (
+        f"I stays between about 0.01 and 0.07 (late median over the layers {late:.3f}) and does "
+        "not decrease: the shear rate ∂Vx/∂y stays a fixed fraction of Ω (fig. 4c) while the "
+        "flow thins out (h falls from 23 R to a few R), so the confinement depth h − y under the "
+        "√ shrinks and raises I, more so for the upper layers, which meet the top of the flow "
+        "first. The paper's decrease to 0.01 is not reproduced; its fig. 3 covers only the first "
+        "0.015 s, where the slab is still deep.")
+
+
+def _c9(n):
+    table = n["median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per rpm"]
+    parts = "; ".join(f"{rpm:g} rpm: ratio {r:.1f} (∂Vx/∂x = {tx:.0f} 1/s = {tx / (rpm * 0.10472):.2f} Ω, "
+                      f"∂Vx/∂y = {sy:.0f} 1/s)" for rpm, (r, tx, sy) in table.items())
+    return (
+        f"The flow is indeed traction-dominated, but by a factor about 2, not 5 ({parts}). Both "
+        "rates scale with Ω: the radial stretching ∂Vx/∂x is close to λΩ, λ = √(1 + μ²) − μ = "
+        "0.905 the growth rate of a bead sliding out at μ = 0.1 (x ∝ e^{λΩt}), and the shear "
+        "across the layers is another fixed fraction of Ω. With gravity and the contact time "
+        "negligible against 1/Ω, nothing else sets a time scale, so the ratio cannot grow with Ω "
+        "as the paper's 'above 600 rpm' implies.")
+
+
+READINGS = {"C1": _c1, "C4": _c4, "C8": _c8, "C9": _c9}

@@ -122,13 +122,22 @@ def mu_eff_series(run: RunData, block: int = 10, min_share: float = 0.25):
     return time, mu, populated
 
 
-def relative_fluctuation(mu, populated) -> tuple[float, float]:
-    """(std / mean, max |μ − mean| / mean) of μeff(t) over the populated blocks."""
+FAST_WINDOW = 5   # blocks of the moving mean that the fast fluctuations are measured from
+
+
+def relative_fluctuation(mu, populated) -> tuple[float, float, float]:
+    """Fluctuations of μeff(t) over the populated blocks, relative to their mean:
+    (std, largest |μ − mean|, std of the fast part μ − its moving mean over FAST_WINDOW blocks).
+    The first two include the slow drift of μeff(t) during the passage of the flow."""
     values = mu[populated & np.isfinite(mu)]
-    if values.size < 2:
-        return float("nan"), float("nan")
+    if values.size < FAST_WINDOW + 2:
+        return float("nan"), float("nan"), float("nan")
     mean = values.mean()
-    return float(values.std() / mean), float(np.abs(values - mean).max() / mean)
+    trend = np.convolve(values, np.ones(FAST_WINDOW) / FAST_WINDOW, mode="valid")
+    half = FAST_WINDOW // 2
+    fast = values[half:half + trend.size] - trend
+    return (float(values.std() / mean), float(np.abs(values - mean).max() / mean),
+            float(fast.std() / mean))
 
 
 # ------------------------------------------------------------------ sliding and spin (Eq. 8)

@@ -50,7 +50,7 @@ $(FIGURE_OUT)/$(1).png $(FIGURE_OUT)/$(1).pdf &: figures/$(1).py $(FIGURE_LIBS) 
 endef
 $(foreach f,$(FIGURE_NAMES),$(eval $(call FIGURE_RULE,$(f))))
 
-$(FIGURE_OUT)/REPORT.md: figures/report.py figures/claims.py $(FIGURE_LIBS) \
+$(FIGURE_OUT)/REPORT.md: figures/report.py figures/claims.py figures/readings.py $(FIGURE_LIBS) \
                          $(FIGURE_NAMES:%=$(FIGURE_OUT)/%.png) $(ALL_RUNS)
 	$(PY) figures/report.py
 
