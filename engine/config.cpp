@@ -13,7 +13,7 @@ namespace vanedem {
 namespace fs = std::filesystem;
 namespace {
 
-const char* const kSections[] = {"particles", "contact", "vane", "gravity", "run", "probe", "output"};
+const char* const kSections[] = {"particles", "contact", "vane", "disc", "gravity", "run", "probe", "output"};
 
 std::string type_name(const toml::value& v) {
   std::ostringstream s;
@@ -138,7 +138,7 @@ void apply_file(const std::string& path, Experiment& ex, std::set<std::string>& 
     for (const char* s : kSections) known_section |= section == s;
     if (!known_section)
       throw InputError(path + ": unknown key '" + section +
-                       "' (sections are particles, contact, vane, gravity, run, probe, output, sweep)");
+                       "' (sections are particles, contact, vane, disc, gravity, run, probe, output, sweep)");
     if (!content.is_table()) throw InputError(path + ": " + section + ": expected a table [" + section + "]");
     for (const auto& [name, value] : content.as_table()) {
       const std::string dotted = section + "." + name;
@@ -216,6 +216,10 @@ void validate(const Params& p, const std::map<std::string, std::string>& origin)
   require(p.mu_bead >= 0, "contact.mu_bead", num(p.mu_bead), "friction must be >= 0");
   require(p.length > 0, "vane.length", num(p.length), "must be > 0");
   require(p.vane_z_min < p.vane_z_max, "vane.z_min", num(p.vane_z_min), "must be below vane.z_max = " + num(p.vane_z_max));
+  require(p.vane_count >= 1 && p.vane_count <= 64, "vane.count", std::to_string(p.vane_count), "must be in [1, 64]");
+  require(std::fabs(p.pitch_deg) < 80, "vane.pitch_deg", num(p.pitch_deg), "must be within (-80, 80) degrees");
+  require(p.disc_radius > 0, "disc.radius", num(p.disc_radius), "must be > 0");
+  require(p.mu_disc >= 0, "disc.mu", num(p.mu_disc), "friction must be >= 0");
   require(p.duration >= 0, "run.duration", num(p.duration), "must be >= 0 (0: until the beads have left the vane)");
   require(p.max_duration > 0, "run.max_duration", num(p.max_duration), "must be > 0");
   require(p.dt >= 0, "run.dt", num(p.dt), "must be >= 0 (0: dt_fraction times the contact time)");

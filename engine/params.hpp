@@ -30,6 +30,13 @@ struct Params {
   double length = 0.99;        // m, 330 R
   double vane_z_min = -0.24;   // m, -80 R
   double vane_z_max = 0.15;    // m, 50 R
+  long long vane_count = 1;    // vanes evenly spaced about the axis
+  double pitch_deg = 0.0;      // degrees: each vane's plane turned about its radial axis
+  // [disc]
+  bool disc_enabled = false;
+  double disc_z = 0.0;         // m, height of the disc's surface
+  double disc_radius = 0.99;   // m
+  double mu_disc = 0.2;        // bead/disc friction
   // [gravity]
   std::array<double, 3> g{0.0, 0.0, -9.81};  // m/s^2, lab frame
   // [run]

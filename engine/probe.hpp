@@ -31,9 +31,8 @@ inline ProbeReading read_probe(const Simulation& sim) {
   const double omega = sim.derived().omega;
   const Vane::Frame frame = sim.vane().frame(sim.time());
   ProbeReading r;
-  const auto& wall = sim.wall();
-  for (std::size_t k = 0; k < wall.size(); ++k) {
-    const WallContact& c = wall[k];
+  for (std::size_t k = 0; k < sim.beads().size(); ++k) {
+    const WallContact& c = sim.vane_contact(k, 0);
     if (!c.touching || std::fabs(c.point.x() - p.probe_x_center) > p.probe_half_width ||
         c.point.z() < p.probe_z_min || c.point.z() > p.probe_z_max)
       continue;

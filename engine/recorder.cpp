@@ -11,7 +11,7 @@ long long steps_per(double interval, double dt) {
 const char* const kColumns[] = {"time",     "theta",         "probe_sum_T", "probe_sum_N",
                                 "probe_contacts", "probe_sliding_ratio", "E_trans", "E_rot",
                                 "E_elastic", "E_friction",   "E_damping",   "W_vane",
-                                "W_gravity", "x_mean",       "beads_on_vane", "beads_left"};
+                                "W_disc", "W_gravity", "x_mean",       "beads_on_vane", "beads_left"};
 }  // namespace
 
 Recorder::Recorder(const Simulation& sim)
@@ -23,6 +23,14 @@ Recorder::Recorder(const Simulation& sim)
       interval_pp_contacts_(bins_, 0.0),
       interval_pp_sliding_(bins_, 0.0) {
   for (const char* c : kColumns) series_.columns[c];
+  const std::size_t n = sim.beads().size();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  was_left_.assign(n, 0);
+  exits_.time.assign(n, nan);
+  exits_.position.assign(3 * n, nan);
+  exits_.velocity.assign(3 * n, nan);
+  exits_.angle.assign(n, nan);
+  exits_.through_tip.assign(n, 0);
   snapshots_.initial_position = sim.beads().position;
   const Vane::Frame f0 = sim.vane().frame(sim.time());
   for (auto& x : snapshots_.initial_position) x = f0.to_vane(x);
@@ -32,6 +40,7 @@ void Recorder::observe(const Simulation& sim) {
   const StepTally& t = sim.tally();
   const double dt = sim.derived().dt;
   vane_work_.add(t.vane_work);
+  disc_work_.add(t.disc_work);
   gravity_work_.add(gravity_power(sim) * dt);
   friction_loss_.add(t.friction_loss);
   damping_loss_.add(t.damping_loss);
@@ -51,11 +60,34 @@ void Recorder::observe(const Simulation& sim) {
     interval_pp_contacts_[b] += static_cast<double>(t.pp_contacts[b]);
     interval_pp_sliding_[b] += static_cast<double>(t.pp_sliding[b]);
   }
-  beads_left_ = 0;
-  for (char l : sim.left_vane()) beads_left_ += l;
+  record_exits(sim);
 
   if (sim.steps() % steps_per_row_ == 0) write_row(sim);
   if (steps_per_snapshot_ > 0 && sim.steps() % steps_per_snapshot_ == 0) write_snapshot(sim);
+}
+
+void Recorder::record_exits(const Simulation& sim) {
+  const auto& left = sim.left_vane();
+  const Beads& b = sim.beads();
+  const double L = sim.params().length;
+  for (std::size_t k = 0; k < left.size(); ++k) {
+    if (!left[k] || was_left_[k]) continue;
+    was_left_[k] = 1;
+    ++beads_left_;
+    const Vec3& x = b.position[k];
+    const Vec3& v = b.velocity[k];
+    const double r = std::hypot(x.x(), x.y());
+    const Vec3 radial = r > 0 ? Vec3(x.x() / r, x.y() / r, 0.0) : Vec3(1, 0, 0);
+    const Vec3 tangential(-radial.y(), radial.x(), 0.0);
+    const double vr = v.dot(radial), vt = v.dot(tangential);
+    exits_.time[k] = sim.time();
+    for (int a = 0; a < 3; ++a) exits_.position[3 * k + a] = x[a];
+    exits_.velocity[3 * k] = vr;
+    exits_.velocity[3 * k + 1] = vt;
+    exits_.velocity[3 * k + 2] = v.z();
+    exits_.angle[k] = std::atan2(vt, vr);
+    exits_.through_tip[k] = r > L ? 1 : 0;
+  }
 }
 
 void Recorder::finish(const Simulation& sim) {
@@ -72,7 +104,7 @@ void Recorder::write_row(const Simulation& sim) {
   long long on_vane = 0;
   for (std::size_t k = 0; k < sim.beads().size(); ++k) {
     x_sum += sim.beads().position[k].dot(frame.radial);
-    on_vane += sim.wall()[k].touching ? 1 : 0;
+    on_vane += sim.touches_a_vane(k) ? 1 : 0;
   }
   c["time"].push_back(sim.time());
   c["theta"].push_back(sim.derived().omega * sim.time());
@@ -88,6 +120,7 @@ void Recorder::write_row(const Simulation& sim) {
   c["E_friction"].push_back(friction_loss_.value());
   c["E_damping"].push_back(damping_loss_.value());
   c["W_vane"].push_back(vane_work_.value());
+  c["W_disc"].push_back(disc_work_.value());
   c["W_gravity"].push_back(gravity_work_.value());
   c["x_mean"].push_back(x_sum / static_cast<double>(sim.beads().size()));
   c["beads_on_vane"].push_back(static_cast<double>(on_vane));
@@ -116,7 +149,7 @@ void Recorder::write_snapshot(const Simulation& sim) {
       snapshots_.velocity.push_back(v[a]);
       snapshots_.spin.push_back(b.spin[k][a]);
     }
-    snapshots_.on_vane.push_back(sim.wall()[k].touching ? 1 : 0);
+    snapshots_.on_vane.push_back(sim.touches_a_vane(k) ? 1 : 0);
     snapshots_.left_vane.push_back(sim.left_vane()[k]);
   }
   ++snapshots_.count;

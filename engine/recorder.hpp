@@ -27,6 +27,15 @@ struct Snapshots {
   std::size_t count = 0;
 };
 
+// Where and how each bead left the vanes (NaN until it has).
+struct Exits {
+  std::vector<double> time;              // s
+  std::vector<double> position;          // [bead][3], lab frame, m
+  std::vector<double> velocity;          // [bead][3]: radial, tangential, vertical (lab frame), m/s
+  std::vector<double> angle;             // rad, horizontal exit angle atan2(tangential, radial)
+  std::vector<std::int8_t> through_tip;  // 1: beyond the tips' radius; 0: over an edge or not yet
+};
+
 class Recorder {
  public:
   explicit Recorder(const Simulation& sim);
@@ -35,6 +44,7 @@ class Recorder {
 
   const Series& series() const { return series_; }
   const Snapshots& snapshots() const { return snapshots_; }
+  const Exits& exits() const { return exits_; }
   double mu_eff_mean() const;         // sum_steps sum|T| / sum_steps sum N
   double sliding_ratio_mean() const;  // mean over (step, bead) pairs in the probe
   long long beads_left() const { return beads_left_; }
@@ -46,7 +56,10 @@ class Recorder {
   long long last_row_step_ = -1;
   long long steps_per_row_, steps_per_snapshot_;
   std::size_t bins_;
-  TrapezoidSum vane_work_, gravity_work_, friction_loss_, damping_loss_;
+  void record_exits(const Simulation& sim);
+  std::vector<char> was_left_;
+  Exits exits_;
+  TrapezoidSum vane_work_, disc_work_, gravity_work_, friction_loss_, damping_loss_;
   // interval accumulators
   long long interval_steps_ = 0;
   double interval_T_ = 0, interval_N_ = 0, interval_contacts_ = 0, interval_rs_ = 0;

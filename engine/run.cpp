@@ -94,6 +94,15 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   h5.dataset("/series/pp_contacts", s.pp_contacts, {s.rows, bins});
   h5.dataset("/series/pp_sliding", s.pp_sliding, {s.rows, bins});
 
+  const Exits& exits = rec.exits();
+  const std::size_t n_beads = sim.beads().size();
+  h5.group("/exit");
+  h5.dataset("/exit/time", exits.time, {n_beads});
+  h5.dataset("/exit/position", exits.position, {n_beads, 3});
+  h5.dataset("/exit/velocity", exits.velocity, {n_beads, 3});
+  h5.dataset("/exit/angle", exits.angle, {n_beads});
+  h5.dataset("/exit/through_tip", exits.through_tip, {n_beads});
+
   const Snapshots& snap = rec.snapshots();
   if (sim.params().snapshot_interval > 0.0) {
     const std::size_t n = sim.beads().size(), k = snap.count;

@@ -18,14 +18,17 @@ constexpr double kBlowUpOverlap = 0.25;
 Simulation::Simulation(const Params& params, Beads beads)
     : p_(params),
       d_(derive(params)),
-      vane_{d_.omega, params.length, params.vane_z_min, params.vane_z_max},
+      vane_{d_.omega, params.length, params.vane_z_min, params.vane_z_max,
+            static_cast<int>(params.vane_count), params.pitch_deg * M_PI / 180.0},
+      disc_{params.disc_enabled, params.disc_z, params.disc_radius},
       beads_(std::move(beads)),
       neighbours_(params.radius, kSkinFraction * params.radius),
       blow_up_overlap_(kBlowUpOverlap * params.radius) {
   const std::size_t n = beads_.size();
   force_.assign(n, Vec3::Zero());
   torque_.assign(n, Vec3::Zero());
-  wall_.assign(n, WallContact{});
+  wall_.assign(n * static_cast<std::size_t>(vane_.count), WallContact{});
+  disc_contact_.assign(n, WallContact{});
   left_.assign(n, 0);
   if (!p_.rotations)
     for (auto& w : beads_.spin) w.setZero();
@@ -33,6 +36,7 @@ Simulation::Simulation(const Params& params, Beads beads)
   predicted_spin_ = beads_.spin;
   pair_law_ = {p_.kn, d_.kt, d_.bn_pair, p_.mu_bead, p_.clamp_normal};
   wall_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_wall, p_.clamp_normal};
+  disc_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_disc, p_.clamp_normal};
   tally_.pp_contacts.assign(p_.radial_bins, 0);
   tally_.pp_sliding.assign(p_.radial_bins, 0);
   compute_forces();
@@ -58,7 +62,7 @@ void Simulation::step() {
 }
 
 void Simulation::compute_forces() {
-  tally_.vane_work = tally_.friction_loss = tally_.damping_loss = tally_.elastic_energy = 0.0;
+  tally_.vane_work = tally_.disc_work = tally_.friction_loss = tally_.damping_loss = tally_.elastic_energy = 0.0;
   std::fill(tally_.pp_contacts.begin(), tally_.pp_contacts.end(), 0);
   std::fill(tally_.pp_sliding.begin(), tally_.pp_sliding.end(), 0);
   const Vec3 weight = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);
@@ -68,6 +72,7 @@ void Simulation::compute_forces() {
   }
   pair_forces();
   vane_forces();
+  if (disc_.enabled) disc_forces();
 }
 
 void Simulation::pair_forces() {
@@ -122,41 +127,77 @@ void Simulation::pair_forces() {
   }
 }
 
+// A bead against a plane turning with the vanes (a vane or the disc): the plane's normal n at the
+// contact, the bead's distance d from it, the contact's record (spring in the plane's turning
+// frame, so that it turns with the plane: the paper's rotation matrix).
+void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Vec3& n, double distance,
+                              const ContactParams& law, WallContact& wc, double& work, const char* what) {
+  const double R = p_.radius;
+  const double overlap = R - distance;
+  if (overlap > max_overlap_) {
+    max_overlap_ = overlap;
+    if (overlap > blow_up_overlap_) blow_up(static_cast<int>(k), std::string("it overlaps ") + what);
+  }
+  const Vec3& x = beads_.position[k];
+  const Vec3 contact = x - distance * n;  // lab frame, on the plane
+  const Vec3 wall_velocity = vane_.velocity_at(contact);
+  const Vec3 u = predicted_velocity_[k] - R * predicted_spin_[k].cross(n) - wall_velocity;
+  const Vec3 spring = wc.touching ? frame.to_lab(wc.spring) : Vec3::Zero();
+  const ContactForce c = contact_force(law, {overlap, n, u, spring}, d_.dt);
+  force_[k] += c.force;
+  torque_[k] += -R * n.cross(c.force);
+  work += c.force.dot(wall_velocity) * d_.dt;
+  tally_.friction_loss += c.friction_loss;
+  tally_.damping_loss += c.damping_loss;
+  tally_.elastic_energy += c.elastic_energy;
+  wc.touching = true;
+  wc.normal = c.normal;
+  wc.tangential = c.tangential;
+  wc.spring = frame.to_local(c.spring);
+}
+
+void Simulation::release(WallContact& wc) {
+  if (wc.touching) tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
+  wc = WallContact{};
+}
+
 void Simulation::vane_forces() {
   const double R = p_.radius;
-  const Vane::Frame frame = vane_.frame(time_);
-  const Vec3& n = frame.normal;
+  const int count = vane_.count;
+  for (int v = 0; v < count; ++v) {
+    const TurningFrame blade = vane_.blade(v, time_);
+    for (std::size_t k = 0; k < beads_.size(); ++k) {
+      WallContact& wc = wall_[k * count + v];
+      if (left_[k]) continue;  // beyond the vanes for good: no contact, and none to release
+      const Vec3 q = blade.to_local(beads_.position[k]);
+      if (!vane_.touches(q, R)) {
+        release(wc);
+        continue;
+      }
+      wall_contact(k, blade, blade.e2, q.y(), wall_law_, wc, tally_.vane_work, "a vane");
+      wc.point = Vec3(q.x(), 0.0, q.z());
+    }
+  }
+  for (std::size_t k = 0; k < beads_.size(); ++k)
+    if (!left_[k] && vane_.beyond(beads_.position[k])) {
+      left_[k] = 1;
+      for (int v = 0; v < count; ++v) release(wall_[k * count + v]);
+    }
+}
+
+void Simulation::disc_forces() {
+  const Vane::Frame f = vane_.frame(time_);
+  const TurningFrame frame{f.radial, f.normal, Vec3(0, 0, 1)};
+  const Vec3 up(0, 0, 1);
   for (std::size_t k = 0; k < beads_.size(); ++k) {
-    if (left_[k]) continue;  // beyond the vane's tip or edges for good: no contact, and none to release
+    WallContact& wc = disc_contact_[k];
     const Vec3& x = beads_.position[k];
-    const Vec3 q = frame.to_vane(x);
-    WallContact& wc = wall_[k];
-    if (vane_.beyond(q)) left_[k] = 1;
-    if (!vane_.touches(q, R)) {
-      if (wc.touching) tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
-      wc = WallContact{};
+    if (!disc_.touches(x, p_.radius)) {
+      release(wc);
       continue;
     }
-    const double overlap = R - q.y();
-    if (overlap > max_overlap_) {
-      max_overlap_ = overlap;
-      if (overlap > blow_up_overlap_) blow_up(static_cast<int>(k), "it overlaps the vane");
-    }
-    const Vec3 contact = x - q.y() * n;  // lab frame, on the vane's plane
-    const Vec3 vane_velocity = vane_.velocity_at(contact);
-    const Vec3 u = predicted_velocity_[k] - R * predicted_spin_[k].cross(n) - vane_velocity;
-    // The spring turns with the vane: it is kept in vane-frame components (the paper's rotation matrix).
-    const Vec3 spring = wc.touching ? frame.to_lab(wc.spring) : Vec3::Zero();
-    const ContactForce c = contact_force(wall_law_, {overlap, n, u, spring}, d_.dt);
-    force_[k] += c.force;
-    torque_[k] += -R * n.cross(c.force);
-    tally_.vane_work += c.force.dot(vane_velocity) * d_.dt;
-    tally_.friction_loss += c.friction_loss;
-    tally_.damping_loss += c.damping_loss;
-    tally_.elastic_energy += c.elastic_energy;
-    Vec3 s = frame.to_vane(c.spring);
-    s.y() = 0.0;
-    wc = WallContact{true, c.normal, c.tangential, s, Vec3(q.x(), 0.0, q.z())};
+    wall_contact(k, frame, up, x.z() - disc_.z, disc_law_, wc, tally_.disc_work, "the disc");
+    wc.point = frame.to_local(x);
   }
 }
 

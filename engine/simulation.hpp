@@ -13,18 +13,19 @@
 
 namespace vanedem {
 
-// A bead's contact with the vane at the last force evaluation.
+// A bead's contact with a vane (or the disc) at the last force evaluation.
 struct WallContact {
   bool touching = false;
   double normal = 0.0;      // N, signed normal force
   double tangential = 0.0;  // N, |T|
-  Vec3 spring{0, 0, 0};     // m, tangential spring in vane-frame components (its y is 0)
-  Vec3 point{0, 0, 0};      // m, contact point, vane frame
+  Vec3 spring{0, 0, 0};     // m, tangential spring in the components of the plane's turning frame
+  Vec3 point{0, 0, 0};      // m, contact point in that frame (for a vane: x' along it, 0, z' up it)
 };
 
 // What one force evaluation produced besides the forces (energies in J).
 struct StepTally {
-  double vane_work = 0.0;      // work of the vane on the beads over this step, F.(Omega x r_c) dt
+  double vane_work = 0.0;      // work of the vanes on the beads over this step, F.(Omega x r_c) dt
+  double disc_work = 0.0;      // work of the disc on the beads over this step
   double friction_loss = 0.0;  // Coulomb sliding loss over this step
   double damping_loss = 0.0;   // normal dashpot loss over this step
   double elastic_energy = 0.0; // stored in all contacts now
@@ -48,8 +49,16 @@ class Simulation {
   const Params& params() const { return p_; }
   const Derived& derived() const { return d_; }
   const Vane& vane() const { return vane_; }
+  const Disc& disc() const { return disc_; }
   const Beads& beads() const { return beads_; }
-  const std::vector<WallContact>& wall() const { return wall_; }
+  // Bead k's contact with vane v (vane 0 defines the vane frame and holds the probe).
+  const WallContact& vane_contact(std::size_t k, int v = 0) const { return wall_[k * vane_.count + v]; }
+  bool touches_a_vane(std::size_t k) const {
+    for (int v = 0; v < vane_.count; ++v)
+      if (wall_[k * vane_.count + v].touching) return true;
+    return false;
+  }
+  const WallContact& disc_contact(std::size_t k) const { return disc_contact_[k]; }
   const std::vector<char>& left_vane() const { return left_; }
   const StepTally& tally() const { return tally_; }
   const NeighbourList& neighbours() const { return neighbours_; }
@@ -59,18 +68,24 @@ class Simulation {
   void compute_forces();
   void pair_forces();
   void vane_forces();
+  void disc_forces();
+  void wall_contact(std::size_t k, const TurningFrame& frame, const Vec3& n, double distance,
+                    const ContactParams& law, WallContact& wc, double& work, const char* what);
+  void release(WallContact& wc);  // the contact opened: its spring's energy is lost
   [[noreturn]] void blow_up(int bead, const std::string& what) const;
 
   Params p_;
   Derived d_;
   Vane vane_;
+  Disc disc_;
   Beads beads_;
   std::vector<Vec3> force_, torque_;
   std::vector<Vec3> predicted_velocity_, predicted_spin_;  // at the time of the force evaluation
-  std::vector<WallContact> wall_;
+  std::vector<WallContact> wall_;          // [bead * vane count + vane]
+  std::vector<WallContact> disc_contact_;  // [bead]
   std::vector<char> left_;
   NeighbourList neighbours_;
-  ContactParams pair_law_, wall_law_;
+  ContactParams pair_law_, wall_law_, disc_law_;
   StepTally tally_;
   double time_ = 0.0;
   long long steps_ = 0;

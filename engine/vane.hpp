@@ -1,25 +1,35 @@
 #pragma once
-// The vane: a one-sided rectangle in the plane y' = 0 of the frame turning at Omega about +z
-// (x' radial along the vane, y' normal on the side it pushes, z vertical), x' in [0, Lp],
-// z in [z_min, z_max] (SPEC §1). Geometry only: the physics is in contact_law.hpp.
+// The vanes (SPEC §1): `count` one-sided rectangles evenly spaced about +z, turning at Omega.
+// Vane 0 defines the output frame ("vane frame": x' radial along it, y' normal on the side it
+// pushes, z vertical), equal to the lab frame at t = 0. Each vane k lies at angle 2 pi k / count
+// ahead of vane 0 and may be pitched: its plane turned by `pitch` about its radial axis, so that its
+// normal is cos(pitch) y' + sin(pitch) z. In its own plane a vane spans x' in [0, Lp] and, along
+// its in-plane "up" direction, [z_min, z_max]. Geometry only: the physics is in contact_law.hpp.
 #include <cmath>
 
 #include "vec3.hpp"
 
 namespace vanedem {
 
-struct Vane {
-  double omega;   // rad/s
-  double length;  // m
-  double z_min, z_max;  // m
+// An orthonormal frame turning about +z: components along (e1, e2, e3).
+struct TurningFrame {
+  Vec3 e1, e2, e3;
+  Vec3 to_local(const Vec3& v) const { return {v.dot(e1), v.dot(e2), v.dot(e3)}; }
+  Vec3 to_lab(const Vec3& v) const { return v.x() * e1 + v.y() * e2 + v.z() * e3; }
+};
 
-  // The frame at time t: radial unit vector and normal (the side it pushes).
+struct Vane {
+  double omega;         // rad/s
+  double length;        // m
+  double z_min, z_max;  // m, in the vane's plane along its up direction
+  int count = 1;
+  double pitch = 0.0;   // rad
+
+  // The output frame (vane 0, not pitched) at time t: radial, normal, vertical.
   struct Frame {
     Vec3 radial, normal;
     double cos_t, sin_t;
-    // lab -> vane-frame components
     Vec3 to_vane(const Vec3& v) const { return {v.dot(radial), v.dot(normal), v.z()}; }
-    // vane-frame components -> lab
     Vec3 to_lab(const Vec3& v) const { return v.x() * radial + v.y() * normal + Vec3(0, 0, v.z()); }
   };
   Frame frame(double t) const {
@@ -28,17 +38,42 @@ struct Vane {
     return {Vec3(c, s, 0.0), Vec3(-s, c, 0.0), c, s};
   }
 
-  // Is a bead of radius r centred at vane-frame position q in contact? Contact when the centre is
-  // on the pushing side within r of the plane and its projection lies on the rectangle.
+  // Vane k's own frame at time t: e1 radial, e2 its normal, e3 its in-plane up direction.
+  TurningFrame blade(int k, double t) const {
+    const double th = omega * t + 2.0 * M_PI * k / count;
+    const double c = std::cos(th), s = std::sin(th), cp = std::cos(pitch), sp = std::sin(pitch);
+    const Vec3 radial(c, s, 0.0), flat_normal(-s, c, 0.0), up(0.0, 0.0, 1.0);
+    return {radial, cp * flat_normal + sp * up, -sp * flat_normal + cp * up};
+  }
+
+  // Does a bead of radius r with local position q (in a blade's frame) touch that vane? When its
+  // centre is on the pushing side within r of the plane and its projection lies on the rectangle.
   bool touches(const Vec3& q, double r) const {
     return q.y() >= 0.0 && q.y() < r && q.x() >= 0.0 && q.x() <= length && q.z() >= z_min &&
            q.z() <= z_max;
   }
-  // Has a bead at vane-frame position q left the vane for good (beyond its tip, below or above it)?
-  bool beyond(const Vec3& q) const { return q.x() > length || q.z() < z_min || q.z() > z_max; }
+  // Has a bead at lab position x left the vanes for good: beyond the tips' radius, or below or
+  // above the vanes' vertical extent?
+  bool beyond(const Vec3& x) const {
+    const double cp = std::cos(pitch);
+    return x.x() * x.x() + x.y() * x.y() > length * length || x.z() < z_min * cp || x.z() > z_max * cp;
+  }
 
-  // Velocity of the vane's material point at lab position r: Omega z x r.
+  // Velocity of a material point of the turning vanes (or disc) at lab position r: Omega z x r.
   Vec3 velocity_at(const Vec3& r) const { return Vec3(-omega * r.y(), omega * r.x(), 0.0); }
+};
+
+// The optional horizontal disc turning with the vanes (SPEC §1): the plane z = z_disc, touched
+// from above, out to a radius.
+struct Disc {
+  bool enabled = false;
+  double z = 0.0;       // m
+  double radius = 0.0;  // m
+  // Touching: centre above the plane within r, and inside the disc's radius.
+  bool touches(const Vec3& x, double r) const {
+    const double d = x.z() - z;
+    return enabled && d >= 0.0 && d < r && x.x() * x.x() + x.y() * x.y() <= radius * radius;
+  }
 };
 
 }  // namespace vanedem

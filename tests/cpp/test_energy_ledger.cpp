@@ -25,11 +25,11 @@ TEST(EnergyLedger, ClosesOnThePaperRun) {
   rec.finish(sim);
   const auto& c = rec.series().columns;
   const std::size_t last = rec.series().rows - 1;
-  const double work_end = c.at("W_vane")[last] + c.at("W_gravity")[last];
+  const double work_end = c.at("W_vane")[last] + c.at("W_disc")[last] + c.at("W_gravity")[last];
   ASSERT_GT(work_end, 100.0);  // J: the vane flings 1500 beads of 0.2 g to tens of m/s
   double worst = 0;
   for (std::size_t r = 0; r <= last; ++r) {
-    const double work = c.at("W_vane")[r] + c.at("W_gravity")[r];
+    const double work = c.at("W_vane")[r] + c.at("W_disc")[r] + c.at("W_gravity")[r];
     const double energy = c.at("E_trans")[r] - c.at("E_trans")[0] + c.at("E_rot")[r] - c.at("E_rot")[0] +
                           c.at("E_elastic")[r] + c.at("E_friction")[r] + c.at("E_damping")[r];
     worst = std::max(worst, std::fabs(work - energy) / work_end);

@@ -44,7 +44,7 @@ Growth run_single_bead(double mu, bool rotations) {
     if (x > 0.4) {
       s.push_back(d.omega * sim.time());
       y.push_back(std::log(x));
-      const WallContact& c = sim.wall()[0];
+      const WallContact& c = sim.vane_contact(0);
       if (c.touching && c.normal > 0) {
         ratio += c.tangential / c.normal;
         ++contacts;

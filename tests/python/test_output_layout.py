@@ -13,7 +13,7 @@ REPO = Path(__file__).resolve().parents[2]
 ENGINE = REPO / "build" / "bin" / "vanedem"
 
 SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_contacts", "probe_sliding_ratio",
-             "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping", "W_vane", "W_gravity",
+             "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping", "W_vane", "W_disc", "W_gravity",
              "x_mean", "beads_on_vane", "beads_left"]
 ROOT_ATTRS = ["contact.kt_resolved", "contact.bn_pair", "contact.bn_wall", "run.dt_resolved",
               "run.contact_time", "particles.mass", "omega", "bead_count", "steps", "end_time",
@@ -76,6 +76,16 @@ def test_snapshots_datasets_and_shapes(run_file):
     # The initial box, SPEC §2: x in [0, 33 R], y in [0, 23 R], z in [0, 26 R], whole beads.
     R = 0.003
     assert np.all(r >= R - 1e-12) and np.all(r <= np.array([33, 23, 26]) * R - R + 1e-12)
+
+
+def test_exit_datasets(run_file):
+    e = run_file["exit"]
+    n = 300
+    for name, shape in [("time", (n,)), ("position", (n, 3)), ("velocity", (n, 3)), ("angle", (n,)),
+                        ("through_tip", (n,))]:
+        assert e[name].shape == shape, name
+    # After 30 ms at 500 rpm no bead has reached the tip at 0.99 m: none has left through it.
+    assert not np.any(e["through_tip"][:])
 
 
 def test_root_attributes(run_file):
