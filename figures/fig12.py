@@ -30,13 +30,13 @@ def main():
             mu = [r.value("contact.mu_wall") for r, _ in chosen]
             joules, share = np.array([energy_at_166R(d) for _, d in chosen]).T
             label = f"Ω = {rpm:g} rpm, rotations {'free' if free else 'blocked'}"
-            ax_j.plot(mu, joules * 1e3, color=colours[rpm], label=label, **look)
+            ax_j.plot(mu, joules, color=colours[rpm], label=label, **look)
             ax_w.plot(mu, 100 * share, color=colours[rpm], label=label, **look)
     p = runs[0][1]
     for ax in (ax_j, ax_w):
         ax.set_xlabel("bead/vane friction μ")
         ax.set_ylim(0, None)
-    ax_j.set_ylabel(r"$E_f + E_r$ at $\langle x\rangle$ = 166 R (mJ)")
+    ax_j.set_ylabel(r"$E_f + E_r$ at $\langle x\rangle$ = 166 R (J)")
     ax_w.set_ylabel(r"$(E_f + E_r) / W$ at $\langle x\rangle$ = 166 R (%)")
     ax_j.set_title(f"(a) μ' = {p['contact.mu_bead']:g}; blocked: Er = 0")
     ax_w.set_title("(b) share of the vane's work W")

@@ -19,8 +19,10 @@ CAPTIONS = {
              "rate ∂Vx/∂x to the shear rate ∂Vx/∂y, averaged over the layers, at 500 and 700 rpm.",
     "fig05": "Effective friction ΣT/ΣN over the bead-vane contacts of the probe "
              "(x ∈ [40 R, 60 R], z ∈ [3 R, 23 R]) in 1 ms blocks, one packing per μ; the legend "
-             "gives the relative standard deviation and the largest relative excursion over the "
-             "blocks where the probe holds at least a quarter of its peak contact count.",
+             "gives, relative to the mean, the standard deviation, the largest excursion and the "
+             "standard deviation of the fast part (about a 5 ms moving mean), over the blocks "
+             "where the probe holds at least a quarter of its peak contact count. The claim is "
+             "judged over the 3 packings of every μ of fig. 8.",
     "fig06": "Spin velocity Rθ̇ = −R(ω_z − Ω) of three beads of the first layer (touching the "
              "vane during at least 80 % of Ωt ∈ [0.3, 2.5] rad) and three beads that come down "
              "from an upper layer onto the vane (dot: arrival). Rθ̇ = ẋ is rolling without "
@@ -67,7 +69,7 @@ def _c1(n):
         "sliding needs a larger wall friction, which a stuck contact supplies up to μN. Raising μ "
         "lets more of these frustrated contacts stay stuck with a larger T, so μeff rises with μ "
         "while Rs goes to 0. The paper's plateau at 0.3 is not reproduced by this contact law; "
-        "the ratio μ* and the change of slope are. (μeff is slightly above μ at small μ, by about "
+        "the knee μ* and the change of slope are. (μeff is slightly above μ at small μ, by about "
         "2 %: the normal force of Eq. 1 goes negative at the end of a collision and lowers ΣN.)")
 
 
@@ -86,8 +88,9 @@ def _c8(n):
         "not decrease: the shear rate ∂Vx/∂y stays a fixed fraction of Ω (fig. 4c) while the "
         "flow thins out (h falls from 23 R to a few R), so the confinement depth h − y under the "
         "√ shrinks and raises I, more so for the upper layers, which meet the top of the flow "
-        "first. The paper's decrease to 0.01 is not reproduced; its fig. 3 covers only the first "
-        "0.015 s, where the slab is still deep.")
+        "first. Early on, the upper layers do sit near 0.01. The paper's decrease to 0.01 is not "
+        "reproduced over the whole passage of the flow (its caption's 't = 0.015 s' may be a "
+        "shorter window than the Ωt ≈ 2.8 rad, 0.053 s, read here).")
 
 
 def _c9(n):
@@ -103,4 +106,38 @@ def _c9(n):
         "as the paper's 'above 600 rpm' implies.")
 
 
-READINGS = {"C1": _c1, "C4": _c4, "C8": _c8, "C9": _c9}
+def _c6(n):
+    ratios = n["largest/smallest-μ ratio per bin"]
+    lo, hi = min(ratios.values()), max(ratios.values())
+    return (
+        "The share of sliding bead-bead contacts does not drop with μ: from the smallest to the "
+        f"largest μ it changes by a factor {lo:.2f} to {hi:.2f} across the bins, and stays "
+        "between about 75 % (root of the vane, where the packing is dense) and 100 % (outer "
+        "bins). It does differ along the vane, as the paper says. A reading: beads that roll "
+        "side by side on the vane spin the same way, so at their mutual contact the two surfaces "
+        "move in opposite directions and the contact slides whatever μ'; the rolling transition "
+        "at the wall (larger μ) makes such contacts more common, not less. In the outer bins the "
+        "flow is a dilute stream of beads whose brief collisions reach the Coulomb limit.")
+
+
+READINGS = {"C1": _c1, "C4": _c4, "C6": _c6, "C8": _c8, "C9": _c9}
+
+NOTES = {
+    "C3": "The slow part of these fluctuations is a drift: above μ* μeff(t) is highest while the "
+          "dense flow crosses the probe and falls towards the single-bead rolling value "
+          "1/(7√(5/7)) = 0.17 as the flow thins out (fig. 5); the fast part, about a 5 ms "
+          "moving mean, grows too, from under 1 % to several %.",
+    "C7": "Read on the share of the vane's work: in joules every energy of the flow scales as Ω² "
+          "(all velocities scale with Ω), so the saturated Ef + Er in joules grows with Ω "
+          "(spread over Ω given above) while its share of W is the same at every Ω. Above the "
+          "transition Ef itself falls (the beads at the wall stop sliding) while Er grows.",
+    "C10": "Signs: here Rθ̇ = −R(ω_z − Ω), so that Rθ̇ = ẋ is rolling without sliding as in the "
+           "paper's Eq. 8; a bead rolling outward on the vane then has Rθ̇ > 0, the opposite of "
+           "the signs the paper quotes for fig. 6. What is checked is that the two groups spin "
+           "in opposite directions: the beads coming down onto the vane counter-rotate like the "
+           "second layer of fig. 7, whose spin is opposite to the first layer's.",
+}
+
+
+def note(claim: str) -> str:
+    return NOTES.get(claim, "")

@@ -52,6 +52,31 @@ def fmt(value, digits: int = 3) -> str:
     return str(value)
 
 
+KEY_NUMBERS = {
+    "C1": lambda n: (f"μ* = {n['μ*']:.3f} {fmt(n['μ* 95 % CI'])}, slope {n['slope below μ*']:.2f} "
+                     f"below, {n['slope above μ*']:.2f} above; μeff(0.8) = "
+                     f"{n['μeff (free) per μ'].get(0.8, (float('nan'),))[0]:.2f}"),
+    "C2": lambda n: f"max |μeff/μ − 1| = {n['max |μeff/μ − 1|']:.3f}",
+    "C3": lambda n: (f"σ/mean ≤ {n['largest σ/mean at μ ≤ 0.2']:.3f} for μ ≤ 0.2; excursions up "
+                     f"to {n['largest excursion at μ > 0.2']:.2f} above"),
+    "C4": lambda n: (f"Rs → {n['smallest Rs']:.3f} at μ = {n['at μ']:g}, where μeff = "
+                     f"{n['μeff there']:.2f}"),
+    "C5": lambda n: (f"μeff spans {n['spread of the means']:.3f} over Kt (95 % half-width "
+                     f"{n['combined 95 % half-width']:.3f})"),
+    "C6": lambda n: (f"largest/smallest-μ ratio {fmt(min(n['largest/smallest-μ ratio per bin'].values()))}"
+                     f"–{fmt(max(n['largest/smallest-μ ratio per bin'].values()))}; bins differ by "
+                     f"{n['largest spread between bins']:.2f}"),
+    "C7": lambda n: (f"saturated (Ef + Er)/W = {fmt(list(n['saturated (Ef + Er)/W per Ω'].values()))} "
+                     f"over Ω; blocked Ef grows ×{min(n['blocked Ef(largest μ)/Ef(0.4) per Ω'].values()):.2f}"),
+    "C8": lambda n: f"late I (median over layers) = {n['late I, median over layers']:.3f}",
+    "C9": lambda n: "ratio " + ", ".join(
+        f"{v[0]:.1f} at {rpm:g} rpm"
+        for rpm, v in n["median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per rpm"].items()),
+    "C10": lambda n: (f"first layer {n['first layer: beads, mean Rθ̇ (m/s)'][1]:+.2f} m/s, "
+                      f"changing layer {n['changing layer: beads, mean Rθ̇ before arrival (m/s)'][1]:+.2f} m/s"),
+}
+
+
 def verdict_word(v) -> str:
     return "**holds**" if v.holds else "**does not hold**"
 
@@ -64,6 +89,9 @@ def main():
             runs = [rd for rd in runs if rd[0].value("run.rotations") is True]
         verdicts[claim] = check(runs)
     any_run = vd.figure_runs("fig08")[0][1]
+    all_runs = sorted({run_file for figure, _, _ in FIGURES
+                       for run_file in (str(vd.run_path(r)) for r, _ in vd.figure_runs(figure))})
+    wall = sum(float(vd.RunData(p).attrs.get("wall_time", 0.0)) for p in all_runs)
     lines = [
         "# Figures and the paper's claims, as this engine reproduces them",
         "",
@@ -73,11 +101,15 @@ def main():
         "Intervals are 95 %: Student t over the packings for means, bootstrap over the packings "
         "for fitted values.",
         "",
-        "| claim | paper | here |",
-        "|---|---|---|",
+        f"{len(all_runs)} runs, {wall / 60:.1f} min of engine wall-clock time in all (one core "
+        "each).",
+        "",
+        "| claim | paper | here | measured |",
+        "|---|---|---|---|",
     ]
     for claim, v in verdicts.items():
-        lines.append(f"| {claim} | {v.text} | {verdict_word(v)} |")
+        cells = [claim, v.text, verdict_word(v), KEY_NUMBERS[claim](v.numbers)]
+        lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
     for figure, title, figure_claims in FIGURES:
         lines += [f"## {figure}: {title}", "", f"![{figure}]({figure}.png)", ""]
@@ -98,6 +130,8 @@ def main():
             text = readings.reading(claim, v)
             if text:
                 lines += [f"Reading: {text}", ""]
+            if readings.note(claim):
+                lines += [f"Note: {readings.note(claim)}", ""]
     out = vd.out_dir() / "REPORT.md"
     out.write_text("\n".join(lines))
     print(f"wrote {out}")

@@ -112,6 +112,11 @@ def test_c5_saturated_friction_depends_on_kt(runs):
     assert v.holds, explain(v)
 
 
+@pytest.mark.xfail(strict=True, reason=(
+    "C6 in part: the share differs along the vane (about 77 % in the first bin, 91 % in the "
+    "second, ~100 % beyond) but does not drop with μ (μ' = 0.4, 500 rpm: ratio largest/smallest "
+    "μ 0.98-1.06 in every bin): beads rolling side by side spin the same way, so their mutual "
+    "contact slides whatever μ, and rolling at larger μ makes more such contacts."))
 def test_c6_sliding_contacts_drop_and_differ_along_the_vane(runs):
     chosen = [rd for rd in free(runs["fig12"]) if rd[0].value("vane.rpm") == 500]
     v = claims.check_c6(chosen)
