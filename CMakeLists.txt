@@ -38,6 +38,9 @@ add_library(vanedem_core STATIC
   engine/recorder.cpp
   engine/h5_writer.cpp
   engine/run.cpp
+  engine/h5_reader.cpp
+  engine/xdmf_writer.cpp
+  engine/show.cpp
 )
 target_include_directories(vanedem_core PUBLIC engine ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(vanedem_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES})

@@ -8,8 +8,10 @@
 #include "config.hpp"
 #include "errors.hpp"
 #include "run.hpp"
+#include "show.hpp"
 #include "simulation.hpp"
 #include "version.hpp"
+#include "xdmf_writer.hpp"
 
 namespace {
 
@@ -56,11 +58,32 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output, "output HDF5 file")->capture_default_str();
   run->add_flag("-q,--quiet", quiet, "no progress line");
   run->footer(keys_help());
+  app.footer(keys_help());
+  CLI::App* show = app.add_subcommand("show", "print a run's parameters, provenance and summary (from its HDF5 file)");
+  std::string run_file;
+  vanedem::ShowOptions show_options;
+  show->add_option("file", run_file, "output of a run (HDF5)")->required();
+  show->add_flag("--toml", show_options.toml, "also print the text of the experiment file");
+  CLI::App* xdmf = app.add_subcommand("xdmf", "(re)write OUT.xmf beside a run's OUT.h5 for ParaView (runs with snapshots write it)");
+  xdmf->add_option("file", run_file, "output of a run with snapshots (HDF5)")->required();
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
     const int code = app.exit(e);
     return code == 0 ? 0 : 2;
+  }
+  if (show->parsed() || xdmf->parsed()) {
+    try {
+      if (show->parsed()) vanedem::show_run(run_file, std::cout, show_options);
+      else vanedem::write_xdmf(vanedem::xdmf_path_for(run_file), run_file);
+      return 0;
+    } catch (const vanedem::InputError& e) {
+      std::fprintf(stderr, "vanedem: %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "vanedem: %s: %s\n", run_file.c_str(), e.what());
+      return 1;
+    }
   }
   try {
     const vanedem::Experiment ex = vanedem::load_experiment(experiment, overrides);

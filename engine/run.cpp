@@ -14,6 +14,7 @@
 #include "recorder.hpp"
 #include "simulation.hpp"
 #include "version.hpp"
+#include "xdmf_writer.hpp"
 
 namespace vanedem {
 namespace fs = std::filesystem;
@@ -197,6 +198,7 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   write_output(h5, ex, sim, rec, end_reason, wall);
   h5.close();
   temp.commit();
+  write_xdmf_beside(options.output);  // OUT.xmf for ParaView when the run has snapshots
   return 0;
 }
 
