@@ -71,3 +71,4 @@ clean-runs:
 FORCE:
 
 -include mk/figures.mk
+-include mk/spreader.mk
