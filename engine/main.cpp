@@ -58,7 +58,6 @@ int main(int argc, char** argv) {
   run->add_option("-o,--output", output, "output HDF5 file")->capture_default_str();
   run->add_flag("-q,--quiet", quiet, "no progress line");
   run->footer(keys_help());
-  app.footer(keys_help());
   CLI::App* show = app.add_subcommand("show", "print a run's parameters, provenance and summary (from its HDF5 file)");
   std::string run_file;
   vanedem::ShowOptions show_options;
@@ -66,6 +65,7 @@ int main(int argc, char** argv) {
   show->add_flag("--toml", show_options.toml, "also print the text of the experiment file");
   CLI::App* xdmf = app.add_subcommand("xdmf", "(re)write OUT.xmf beside a run's OUT.h5 for ParaView (runs with snapshots write it)");
   xdmf->add_option("file", run_file, "output of a run with snapshots (HDF5)")->required();
+  app.footer(keys_help());  // after the subcommands, which would inherit it
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
