@@ -3,6 +3,7 @@
 
   bench/run_bench.py [--reps 5] [--duration 0.05] [--codes vanedem,liggghts,lammps]
   bench/run_bench.py --scaling [--reps 3] [--scaling-duration 0.02] [--counts 1500,15000,150000]
+  bench/run_bench.py --tune [--duration 0.05]      (the settings of LIGGGHTS and LAMMPS)
 
 Comparison mode: for repetition k = 1..reps, one packing of 1500 beads (bench/gen_packing.py,
 seed k) is run by each code in turn, the order rotating from one repetition to the next, on one
@@ -74,9 +75,10 @@ PERIOD = 60.0 / RPM
 LIGGGHTS_SKIN = 0.009
 LIGGGHTS_BOUNDARY = "m"
 LIGGGHTS_MESH = (1, 1)           # vane STL subdivisions along x and z
-LAMMPS_SKIN = 0.0045
+LAMMPS_SKIN = 0.006
 LAMMPS_BOUNDARY = "m"
-PROBE_EVERY = 10                 # LIGGGHTS/LAMMPS sample the probe every this many steps
+PROBE_EVERY = 100                # LIGGGHTS/LAMMPS sample the probe every this many steps (every 10
+                                 # costs LAMMPS 40 % and LIGGGHTS 25 % more time; 100 costs <= 3 %)
 
 
 def env1():
@@ -152,11 +154,17 @@ class Runner:
         self.wd = args.workdir
         os.makedirs(self.wd, exist_ok=True)
         self.vanedem = args.vanedem
-        self.mesh = os.path.join(self.wd, "vane.stl")
-        subprocess.run([PY, os.path.join(HERE, "vane_stl.py"), self.mesh, "--length", str(LP),
-                        "--zmin", str(ZMIN), "--zmax", str(ZMAX),
-                        "--nx", str(LIGGGHTS_MESH[0]), "--nz", str(LIGGGHTS_MESH[1])], check=True)
+        self.lig = dict(skin=LIGGGHTS_SKIN, bnd=LIGGGHTS_BOUNDARY, mesh=LIGGGHTS_MESH)
+        self.lmp = dict(skin=LAMMPS_SKIN, bnd=LAMMPS_BOUNDARY)
         self.checked = False
+
+    def mesh(self, nx, nz):
+        path = os.path.join(self.wd, f"vane_{nx}x{nz}.stl")
+        if not os.path.exists(path):
+            subprocess.run([PY, os.path.join(HERE, "vane_stl.py"), path, "--length", str(LP),
+                            "--zmin", str(ZMIN), "--zmax", str(ZMAX), "--nx", str(nx),
+                            "--nz", str(nz)], check=True)
+        return path
 
     def packing(self, seed):
         prefix = os.path.join(self.wd, f"packing{seed}")
@@ -227,15 +235,15 @@ class Runner:
 
     def liggghts_run(self, prefix, tag, duration):
         return self.external("liggghts", "in.vane.liggghts", prefix, tag, duration,
-                             {"mesh": self.mesh, "bnp": BN_PAIR, "bnw": BN_WALL,
-                              "skin": LIGGGHTS_SKIN, "bnd": LIGGGHTS_BOUNDARY,
+                             {"mesh": self.mesh(*self.lig["mesh"]), "bnp": BN_PAIR,
+                              "bnw": BN_WALL, "skin": self.lig["skin"], "bnd": self.lig["bnd"],
                               "lim": "on" if self.a.clamp else "off"})
 
     def lammps_run(self, prefix, tag, duration):
         return self.external("lmp", "in.vane.lammps", prefix, tag, duration,
                              {"gnp": BN_PAIR / (MASS / 2.0), "gnw": BN_WALL / MASS, "Lp": LP,
                               "zmin": ZMIN, "zmax": ZMAX, "thick": 10 * R,
-                              "skin": LAMMPS_SKIN, "bnd": LAMMPS_BOUNDARY})
+                              "skin": self.lmp["skin"], "bnd": self.lmp["bnd"]})
 
 
 # ---------------------------------------------------------------------------------------------
@@ -320,6 +328,30 @@ def comparison(args):
     return 0
 
 
+def tune(args):
+    """Loop time of LIGGGHTS and LAMMPS over their free settings, on packing 1."""
+    r = Runner(args)
+    prefix = r.packing(1)
+    rows = []
+    for mesh in ((1, 1), (11, 4)):
+        for skin in (0.003, 0.0045, 0.006, 0.009, 0.012):
+            r.lig.update(skin=skin, mesh=mesh)
+            x = r.liggghts_run(prefix, f"tune_liggghts_{mesh[0]}x{mesh[1]}_{skin}", args.duration)
+            rows.append(("liggghts", f"mesh {mesh[0]}x{mesh[1]} x 2 triangles, skin {skin}", x))
+            print(rows[-1][0], rows[-1][1], f"loop {x['loop']:.3f} s cpu {x['cpu']:.3f} s", flush=True)
+    for skin in (0.003, 0.0045, 0.006, 0.009):
+        r.lmp.update(skin=skin)
+        x = r.lammps_run(prefix, f"tune_lammps_{skin}", args.duration)
+        rows.append(("lammps", f"skin {skin}", x))
+        print(rows[-1][0], rows[-1][1], f"loop {x['loop']:.3f} s cpu {x['cpu']:.3f} s", flush=True)
+    print("\n<!-- markdown table -->")
+    print("| code | setting | loop time (s) | process CPU (s) |")
+    print("|---|---|---|---|")
+    for c, what, x in rows:
+        print(f"| {c} | {what} | {x['loop']:.2f} | {x['cpu']:.2f} |")
+    return 0
+
+
 def scaling(args):
     counts = [int(c) for c in args.counts.split(",")]
     wd = args.workdir
@@ -336,6 +368,7 @@ def scaling(args):
                 f"vane.z_min={ZMIN * s!r}", f"vane.z_max={ZMAX * s!r}",
                 f"run.duration={args.scaling_duration}"]
         times = []
+        contacts = []
         steps = None
         for k in range(1, args.reps + 1):
             out = os.path.join(wd, f"scaling_{n}_{k}.h5")
@@ -348,25 +381,28 @@ def scaling(args):
                 times.append(float(f.attrs["wall_time"]))
                 steps = int(f.attrs["steps"])
                 nb = int(f.attrs["bead_count"])
+                # bead-bead contacts per bead and step (pp_contacts: sums over the steps)
+                contacts.append(float(f["series/pp_contacts"][:].sum()) / (nb * steps))
             if not args.keep:
                 os.remove(out)
             print(f"N {n:7d} rep {k}: loop {times[-1]:8.3f} s, {steps} steps, "
                   f"{nb * steps / times[-1]:.3e} bead-steps/s", flush=True)
         med = statistics.median(times)
-        rows.append((n, s, steps, med, med / (n * steps)))
+        rows.append((n, s, steps, med, med / (n * steps), float(np.mean(contacts))))
     c0 = rows[0][4]
     print()
     print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'median s':>9s} {'ns/bead-step':>13s} "
-          f"{'bead-steps/s':>13s} {'cost / ' + str(rows[0][0]):>12s}")
-    for n, s, steps, med, c in rows:
-        print(f"{n:7d} {s:6.3f} {steps:6d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} {c / c0:12.2f}")
+          f"{'bead-steps/s':>13s} {'cost / ' + str(rows[0][0]):>12s} {'contacts/bead':>14s}")
+    for n, s, steps, med, c, z in rows:
+        print(f"{n:7d} {s:6.3f} {steps:6d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} "
+              f"{c / c0:12.2f} {z:14.3f}")
     print("\n<!-- markdown table -->")
     print(f"| beads | y, z scale | steps | median loop time (s) | ns per bead-step | "
-          f"bead-steps/s | cost / {rows[0][0]} |")
-    print("|---|---|---|---|---|---|---|")
-    for n, s, steps, med, c in rows:
+          f"bead-steps/s | cost / {rows[0][0]} | bead-bead contacts per bead |")
+    print("|---|---|---|---|---|---|---|---|")
+    for n, s, steps, med, c, z in rows:
         print(f"| {n} | {s:.3f} | {steps} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
-              f"{c / c0:.2f} |")
+              f"{c / c0:.2f} | {z:.2f} |")
     return 0
 
 
@@ -379,6 +415,8 @@ def main():
     ap.add_argument("--blocks", type=int, default=10, help="time blocks for the within-run noise")
     ap.add_argument("--scaling", action="store_true", help="the scaling mode (vanedem only)")
     ap.add_argument("--scaling-duration", type=float, default=0.02)
+    ap.add_argument("--tune", action="store_true",
+                    help="time LIGGGHTS and LAMMPS over their neighbour skin (and LIGGGHTS' mesh)")
     ap.add_argument("--counts", default="1500,15000,150000")
     ap.add_argument("--vanedem", default=os.path.join(REPO, "build", "bin", "vanedem"))
     ap.add_argument("--workdir", default="/tmp/vanedem-bench")
@@ -392,9 +430,17 @@ def main():
                (["lmp"] if "lammps" in a.codes and not a.scaling else []):
         if shutil.which(exe) is None:
             sys.exit(f"run_bench: {exe} not found (apt-get install -y liggghts lammps)")
-    if ("vanedem" in a.codes or a.scaling) and not os.access(a.vanedem, os.X_OK):
-        sys.exit(f"run_bench: {a.vanedem} not found; build the engine first")
     a.workdir = os.path.abspath(a.workdir)
+    if ("vanedem" in a.codes or a.scaling) and not a.tune:
+        if not os.access(a.vanedem, os.X_OK):
+            sys.exit(f"run_bench: {a.vanedem} not found; build the engine first")
+        # a copy, so that a rebuild during the bench cannot change the binary under it
+        os.makedirs(a.workdir, exist_ok=True)
+        copy = os.path.join(a.workdir, "vanedem")
+        shutil.copy2(a.vanedem, copy)
+        a.vanedem = copy
+    if a.tune:
+        return tune(a)
     return scaling(a) if a.scaling else comparison(a)
 
 
