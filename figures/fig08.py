@@ -34,7 +34,7 @@ def main():
     ax.plot([0, top], [0, top], color="0.5", linewidth=0.8, linestyle=":", label="μeff = μ")
     p = runs[0][1]
     ax.set_xlabel("bead/vane friction μ")
-    ax.set_ylabel("mean effective friction μeff = ΣT / ΣN")
+    ax.set_ylabel(r"mean effective friction $\mu_\mathrm{eff} = \Sigma T / \Sigma N$")
     ax.set_title(f"μ' = {p['contact.mu_bead']:g}, Ω = {p['vane.rpm']:g} rpm, probe x = 50 R")
     ax.set_xlim(0, top)
     ax.set_ylim(0, None)

@@ -62,14 +62,16 @@ def knee_fit(x, y, knees=None) -> KneeFit:
         raise ValueError("a knee fit needs at least four distinct x")
     if knees is None:
         knees = np.linspace(levels[1], levels[-2], 400)
-    best = None
-    for knee in knees:
-        design = np.column_stack([np.ones_like(x), np.minimum(x, knee), np.maximum(x - knee, 0)])
-        coef, *_ = np.linalg.lstsq(design, y, rcond=None)
-        rms = float(np.sqrt(np.mean((design @ coef - y) ** 2)))
-        if best is None or rms < best.rms:
-            best = KneeFit(float(knee), *map(float, coef), rms)
-    return best
+    knees = np.asarray(knees, dtype=float)
+    # one design matrix per knee, [knees, runs, 3], solved at once by the normal equations
+    design = np.stack([np.ones((knees.size, x.size)), np.minimum(x, knees[:, None]),
+                       np.maximum(x - knees[:, None], 0.0)], axis=2)
+    gram = np.einsum("kni,knj->kij", design, design)
+    rhs = np.einsum("kni,n->ki", design, y)
+    coef = np.linalg.solve(gram, rhs[:, :, None])[:, :, 0]
+    rms = np.sqrt(np.mean((np.einsum("kni,ki->kn", design, coef) - y) ** 2, axis=1))
+    k = int(np.argmin(rms))
+    return KneeFit(float(knees[k]), *map(float, coef[k]), float(rms[k]))
 
 
 def bootstrap_knee(x, y, samples: int = 400, seed: int = 0):
