@@ -174,7 +174,8 @@ def make_fragment(name: str, figures: dict, root: Path = REPO) -> str:
             f"$({_var(run)}): {deps}",
             "\t@mkdir -p $(@D)",
             f"\t@echo 'run {run.name}'",
-            f"\t$(RUNNER) {ENGINE} run {run.experiment_file} {args} -o '$@' --quiet",
+            f"\t$(RUNNER) {ENGINE} run {' '.join(filter(None, [run.experiment_file, args]))} "
+            "-o '$@' --quiet",
             "\t@$(PY) figures/sweeps.py progress $(GOAL_RUNS)",
             "",
         ]
