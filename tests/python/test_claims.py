@@ -36,7 +36,7 @@ REDUCED = {
     "fig12": {"contact.mu_wall": [0.1, 0.4, 0.8], "vane.rpm": [500, 700],
               "run.rotations": [True, False]},
     "fig03": {"vane.rpm": [500, 700], "particles.seed": [1]},
-    "fig06": {"contact.mu_wall": [0.8]},
+    "fig06": {"contact.mu_wall": [0.1, 0.8]},
 }
 
 
@@ -156,6 +156,25 @@ def test_mu_eff_mean_attribute_matches_the_series(runs):
     row, so Σ_rows mean ΣT / Σ_rows mean ΣN is the same ratio up to the last partial row)."""
     for run, data in runs["fig08"]:
         assert vd.run_mu_eff(data) == pytest.approx(data["mu_eff_mean"], rel=2e-3), run.name
+
+
+def test_sliding_ratio_from_snapshots_matches_the_engine(runs):
+    """Rs recomputed from the snapshots (Eq. 8 with Rθ̇ = −R(ω_z − Ω), beads touching the vane in
+    the probe) agrees with the engine's per-step mean: checks the sign convention of the
+    contract (with the opposite sign a rolling bead would give Rs ≈ 2, not 0)."""
+    for run, data in runs["fig06"]:
+        s, R, omega = data.snapshots, data.radius, data.omega
+        ratios = []
+        for k in range(len(s["time"])):
+            pos, vel, wz = s["position"][k], s["velocity"][k], s["spin"][k, :, 2]
+            in_probe = ((s["on_vane"][k] == 1)
+                        & (np.abs(pos[:, 0] - data["probe.x_center"]) <= data["probe.half_width"])
+                        & (pos[:, 2] >= data["probe.z_min"]) & (pos[:, 2] <= data["probe.z_max"])
+                        & (np.abs(vel[:, 0]) >= 1e-3))
+            slip = vel[in_probe, 0] + R * (wz[in_probe] - omega)
+            ratios.extend(np.abs(slip) / np.abs(vel[in_probe, 0]))
+        assert len(ratios) > 100, run.name
+        assert np.mean(ratios) == pytest.approx(data["sliding_ratio_mean"], abs=0.05), run.name
 
 
 # --------------------------------------------------------------- single bead (SPEC §6, refs 6-8)
