@@ -174,7 +174,7 @@ def test_sliding_ratio_from_snapshots_matches_the_engine(runs):
             slip = vel[in_probe, 0] + R * (wz[in_probe] - omega)
             ratios.extend(np.abs(slip) / np.abs(vel[in_probe, 0]))
         assert len(ratios) > 100, run.name
-        assert np.mean(ratios) == pytest.approx(data["sliding_ratio_mean"], abs=0.05), run.name
+        assert np.mean(ratios) == pytest.approx(data["sliding_ratio_mean"], abs=0.02), run.name
 
 
 # --------------------------------------------------------------- single bead (SPEC §6, refs 6-8)
