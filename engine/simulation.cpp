@@ -3,6 +3,7 @@
 #include <cmath>
 #include <sstream>
 
+#include "errors.hpp"
 #include "integrator.hpp"
 
 namespace vanedem {
@@ -39,7 +40,14 @@ Simulation::Simulation(const Params& params, Beads beads)
   disc_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_disc, p_.clamp_normal};
   tally_.pp_contacts.assign(p_.radial_bins, 0);
   tally_.pp_sliding.assign(p_.radial_bins, 0);
-  compute_forces();
+  try {
+    compute_forces();
+  } catch (const BlowUp& e) {  // not a blow-up: the initial state is impossible
+    std::string what = e.what();
+    const std::string prefix = "the run blew up at step 0 (t = 0 s): ";
+    if (what.rfind(prefix, 0) == 0) what = what.substr(prefix.size());
+    throw InputError("the initial state is impossible: " + what);
+  }
 }
 
 void Simulation::step() {

@@ -19,20 +19,23 @@ DISC_HEIGHT = 0.8  # m above the ground
 def main() -> None:
     runs = sweeps.runs("spreader")
     fig, axes = plt.subplots(2, len(runs), figsize=(3.0 * len(runs), 5.6), squeeze=False)
-    extent = 12.0  # m
-    for column, run in enumerate(runs):
-        path = vanedem_data.run_path(run)
-        position, velocity, radius, mass = spreader.exits(path)
+    landed = []
+    for run in runs:
+        position, velocity, radius, mass = spreader.exits(vanedem_data.run_path(run))
         xy, _ = spreader.landing(position, velocity, ground_z=-DISC_HEIGHT,
                                  drag_per_mass=spreader.drag_per_mass(radius, mass), dt=2e-4)
+        landed.append((position, velocity, xy))
+    extent = 1.1 * max([np.percentile(np.abs(xy), 99.5) for _, _, xy in landed if len(xy)] or [1.0])  # m
+    for column, (run, (position, velocity, xy)) in enumerate(zip(runs, landed)):
         ax = axes[0, column]
+        ax.grid(False)
         ax.hist2d(xy[:, 0], xy[:, 1], bins=60, range=[[-extent, extent], [-extent, extent]], cmap="viridis",
                   cmin=1)
         ax.set_aspect("equal")
         ax.set_xlabel("x (m)")
         ax.set_ylabel("y (m)")
-        count, pitch = run.value("vane.count"), run.value("vane.pitch_deg")
-        ax.set_title(f"{count} vane{'s' if count > 1 else ''}, pitch {pitch:g}°\n{len(xy)} beads landed")
+        ax.set_title(f"{run.value('vane.rpm'):g} rpm, pitch {run.value('vane.pitch_deg'):g}°: "
+                     f"{len(xy)} beads\nmean distance {np.mean(np.hypot(xy[:, 0], xy[:, 1])):.1f} m")
         v_rtz = np.stack([np.einsum("ij,ij->i", velocity, _radial(position)),
                           np.einsum("ij,ij->i", velocity, _tangential(position))], axis=1)
         angle = np.degrees(np.arctan2(v_rtz[:, 1], v_rtz[:, 0]))
@@ -42,7 +45,7 @@ def main() -> None:
         ax.set_xlabel("horizontal exit angle from radial (°)")
         ax.set_ylabel("beads")
         ax.set_title(f"exit speed {np.median(speed):.1f} m/s (median)")
-    fig.suptitle(f"Landing on the ground {DISC_HEIGHT} m below the disc (500 rpm, μ = 0.2, disc μ = 0.3, drag C_d = 0.47)")
+    fig.suptitle(f"Landing on the ground {DISC_HEIGHT} m below the disc (μ = 0.2, disc μ = 0.3, air drag C_d = 0.47)")
     fig.tight_layout()
     out = vanedem_data.out_dir()
     fig.savefig(out / "spreader.png")

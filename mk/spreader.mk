@@ -7,6 +7,7 @@ ifeq ($(filter clean clean-runs clean-figures,$(MAKECMDGOALS)),)
 endif
 
 .PHONY: spreader
+spreader_RUNS = $(spreader_EXPERIMENT_RUNS)  # for the "[k/n runs done]" lines
 spreader: figures/out/spreader.png
 
 figures/out/spreader.png figures/out/spreader.pdf &: figures/spreader_plot.py figures/spreader.py \

@@ -133,6 +133,10 @@ TEST_F(InputErrors, UnwritableOutput) {
   EXPECT_NE(r.output.find("/nonexistent-dir"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("does not exist"), std::string::npos) << r.output;
 }
+TEST_F(InputErrors, BeadInsideTheVaneAtStart) {
+  write("in_vane.csv", "x,y,z\n0.1,0.001,0.0\n");  // centre 1 mm from the vane's plane, R = 3 mm
+  expect_refused(experiment("[particles]\nfile = \"in_vane.csv\"\n"), {"initial state is impossible", "bead 0", "vane"});
+}
 TEST_F(InputErrors, ExtendsCycle) {
   write("a.toml", "extends = \"b.toml\"\n");
   write("b.toml", "extends = \"a.toml\"\n");
