@@ -208,7 +208,9 @@ std::string xdmf_text(const XdmfRun& run) {
   const std::string walls = walls_text(run);
   for (std::size_t k = 0; k < run.times.size(); ++k) {
     const long long kk = static_cast<long long>(k);
-    x << "      <Grid Name=\"snapshot " << k << "\" GridType=\"Collection\" CollectionType=\"Spatial\">\n"
+    // The spatial collection has no name: ParaView's Xdmf3 reader then keeps the blocks' names
+    // ("beads", "vanes", "disc") the same at every time step, so Extract Block holds across time.
+    x << "      <Grid GridType=\"Collection\" CollectionType=\"Spatial\">\n"
       << "        <Time Value=\"" << number(run.times[k]) << "\"/>\n"
       << "        <Grid Name=\"beads\" GridType=\"Uniform\">\n"
       << "          <Topology TopologyType=\"Polyvertex\" NumberOfElements=\"" << n << "\" NodesPerElement=\"1\">\n"

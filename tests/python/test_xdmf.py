@@ -131,6 +131,8 @@ def test_time_steps_are_the_snapshots(run):
     assert len(steps) == len(times) == 4
     for k, step in enumerate(steps):
         assert float(step.find("Time").get("Value")) == times[k]  # written with 17 digits
+        # Unnamed, so that ParaView's Xdmf3 reader keeps the block names of every step.
+        assert step.get("CollectionType") == "Spatial" and step.get("Name") is None
         beads = step.find("Grid[@Name='beads']")
         topology = beads.find("Topology")
         assert topology.get("TopologyType") == "Polyvertex"
@@ -209,15 +211,19 @@ def test_vanedem_xdmf_rewrites_the_same_file(run, tmp_path):
 PVBATCH = shutil.which("pvbatch")
 PARAVIEW_CHECK = r"""
 import sys
-from paraview.simple import Xdmf3ReaderT
+from paraview.simple import Xdmf3ReaderT, ExtractBlock
 from paraview import servermanager as sm
 reader = Xdmf3ReaderT(FileName=[sys.argv[1]])
 reader.UpdatePipelineInformation()
 times = list(reader.TimestepValues)
+# The blocks keep their names at every time step (docs/paraview.md extracts them by name).
+extract = ExtractBlock(Input=reader, Selectors=["/Root/beads"])
+for t in (times[0], times[-1]):
+    extract.UpdatePipeline(t)
+    print("extracted", t, extract.GetDataInformation().GetNumberOfPoints())
 reader.UpdatePipeline(times[-1])
 data = sm.Fetch(reader)
-# Block names as the reader gives them, e.g. "beads[2]"
-names = [data.GetMetaData(i).Get(data.NAME()).split("[")[0] for i in range(data.GetNumberOfBlocks())]
+names = [data.GetMetaData(i).Get(data.NAME()) for i in range(data.GetNumberOfBlocks())]
 beads = data.GetBlock(names.index("beads"))
 pd = beads.GetPointData()
 print("times", len(times), times[-1])
@@ -237,12 +243,14 @@ def test_paraview_opens_it(run, tmp_path):
     assert r.returncode == 0, r.stderr
     assert "Skipping unrecognized array type" not in r.stderr + r.stdout
     lines = {l.split()[0]: l.split()[1:] for l in r.stdout.splitlines() if l.strip()}
+    extracted = [l.split()[2] for l in r.stdout.splitlines() if l.startswith("extracted")]
     with h5py.File(run, "r") as f:
         times = f["snapshots/time"][:]
         last = f["snapshots/position"][-1]
     assert int(lines["times"][0]) == len(times)
     assert float(lines["times"][1]) == pytest.approx(times[-1], rel=1e-12)
     assert lines["blocks"] == ["beads", "vanes"]
+    assert extracted == [str(len(last))] * 2
     assert lines["points"] == [str(len(last)), str(len(last))]
     assert lines["arrays"] == sorted(ATTRIBUTES)
     np.testing.assert_allclose([float(v) for v in lines["point"]], last[7], rtol=1e-12)
