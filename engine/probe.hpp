@@ -11,6 +11,7 @@ namespace vanedem {
 struct ProbeReading {
   double sum_tangential = 0.0;  // N, sum of |T|
   double sum_normal = 0.0;      // N, sum of N
+  Vec3 sum_tangential_vector{0, 0, 0};  // N, sum of the vectors T, vane-frame components
   long long contacts = 0;
   double sum_sliding_ratio = 0.0;  // sum over beads of Rs
   long long sliding_ratio_beads = 0;
@@ -38,6 +39,7 @@ inline ProbeReading read_probe(const Simulation& sim) {
       continue;
     r.sum_tangential += c.tangential;
     r.sum_normal += c.normal;
+    r.sum_tangential_vector += c.tangential_force;
     ++r.contacts;
     const Vec3& x = sim.beads().position[k];
     const Vec3 v_rel = sim.beads().velocity[k] - sim.vane().velocity_at(x);

@@ -8,7 +8,7 @@ namespace {
 long long steps_per(double interval, double dt) {
   return std::max<long long>(1, std::llround(interval / dt));
 }
-const char* const kColumns[] = {"time",     "theta",         "probe_sum_T", "probe_sum_N",
+const char* const kColumns[] = {"time",     "theta",         "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz",
                                 "probe_contacts", "probe_sliding_ratio", "E_trans", "E_rot",
                                 "E_elastic", "E_friction",   "E_damping",   "W_vane",
                                 "W_disc", "W_gravity", "x_mean",       "beads_on_vane", "beads_left"};
@@ -49,6 +49,8 @@ void Recorder::observe(const Simulation& sim) {
   ++interval_steps_;
   interval_T_ += probe.sum_tangential;
   interval_N_ += probe.sum_normal;
+  interval_Tx_ += probe.sum_tangential_vector.x();
+  interval_Tz_ += probe.sum_tangential_vector.z();
   interval_contacts_ += static_cast<double>(probe.contacts);
   interval_rs_ += probe.sum_sliding_ratio;
   interval_rs_beads_ += probe.sliding_ratio_beads;
@@ -110,6 +112,8 @@ void Recorder::write_row(const Simulation& sim) {
   c["theta"].push_back(sim.derived().omega * sim.time());
   c["probe_sum_T"].push_back(interval_T_ / steps);
   c["probe_sum_N"].push_back(interval_N_ / steps);
+  c["probe_sum_Tx"].push_back(interval_Tx_ / steps);
+  c["probe_sum_Tz"].push_back(interval_Tz_ / steps);
   c["probe_contacts"].push_back(interval_contacts_ / steps);
   c["probe_sliding_ratio"].push_back(interval_rs_beads_ > 0
                                          ? interval_rs_ / static_cast<double>(interval_rs_beads_)
@@ -131,7 +135,7 @@ void Recorder::write_row(const Simulation& sim) {
                             interval_pp_sliding_.end());
   ++series_.rows;
   interval_steps_ = 0;
-  interval_T_ = interval_N_ = interval_contacts_ = interval_rs_ = 0.0;
+  interval_T_ = interval_N_ = interval_Tx_ = interval_Tz_ = interval_contacts_ = interval_rs_ = 0.0;
   interval_rs_beads_ = 0;
   std::fill(interval_pp_contacts_.begin(), interval_pp_contacts_.end(), 0.0);
   std::fill(interval_pp_sliding_.begin(), interval_pp_sliding_.end(), 0.0);

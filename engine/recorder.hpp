@@ -62,7 +62,7 @@ class Recorder {
   TrapezoidSum vane_work_, disc_work_, gravity_work_, friction_loss_, damping_loss_;
   // interval accumulators
   long long interval_steps_ = 0;
-  double interval_T_ = 0, interval_N_ = 0, interval_contacts_ = 0, interval_rs_ = 0;
+  double interval_T_ = 0, interval_N_ = 0, interval_Tx_ = 0, interval_Tz_ = 0, interval_contacts_ = 0, interval_rs_ = 0;
   long long interval_rs_beads_ = 0;
   std::vector<double> interval_pp_contacts_, interval_pp_sliding_;
   // run accumulators

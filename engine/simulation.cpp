@@ -161,6 +161,7 @@ void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Ve
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
+  wc.tangential_force = frame.to_local(c.force - c.normal * n);
   wc.spring = frame.to_local(c.spring);
 }
 

@@ -18,6 +18,7 @@ struct WallContact {
   bool touching = false;
   double normal = 0.0;      // N, signed normal force
   double tangential = 0.0;  // N, |T|
+  Vec3 tangential_force{0, 0, 0};  // N, T in the components of the plane's turning frame
   Vec3 spring{0, 0, 0};     // m, tangential spring in the components of the plane's turning frame
   Vec3 point{0, 0, 0};      // m, contact point in that frame (for a vane: x' along it, 0, z' up it)
 };

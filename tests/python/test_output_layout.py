@@ -12,7 +12,7 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 ENGINE = REPO / "build" / "bin" / "vanedem"
 
-SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_contacts", "probe_sliding_ratio",
+SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts", "probe_sliding_ratio",
              "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping", "W_vane", "W_disc", "W_gravity",
              "x_mean", "beads_on_vane", "beads_left"]
 ROOT_ATTRS = ["contact.kt_resolved", "contact.bn_pair", "contact.bn_wall", "run.dt_resolved",
@@ -54,6 +54,8 @@ def test_series_datasets_and_shapes(run_file):
     omega = 500 * 2 * math.pi / 60
     np.testing.assert_allclose(s["theta"][:], omega * s["time"][:], rtol=1e-12)
     assert np.all(s["pp_sliding"][:] <= s["pp_contacts"][:])
+    # |sum of vectors| <= sum of magnitudes (the triangle inequality), row by row.
+    assert np.all(np.hypot(s["probe_sum_Tx"][:], s["probe_sum_Tz"][:]) <= s["probe_sum_T"][:] * (1 + 1e-12) + 1e-15)
 
 
 def test_snapshots_datasets_and_shapes(run_file):
