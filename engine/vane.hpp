@@ -23,7 +23,8 @@ struct Vane {
   double length;        // m
   double z_min, z_max;  // m, in the vane's plane along its up direction
   int count = 1;
-  double pitch = 0.0;   // rad
+  double pitch = 0.0;      // rad
+  double cos_pitch = 1.0;  // cos(pitch), kept with it
 
   // The output frame (vane 0, not pitched) at time t: radial, normal, vertical.
   struct Frame {
@@ -55,8 +56,8 @@ struct Vane {
   // Has a bead at lab position x left the vanes for good: beyond the tips' radius, or below or
   // above the vanes' vertical extent?
   bool beyond(const Vec3& x) const {
-    const double cp = std::cos(pitch);
-    return x.x() * x.x() + x.y() * x.y() > length * length || x.z() < z_min * cp || x.z() > z_max * cp;
+    return x.x() * x.x() + x.y() * x.y() > length * length || x.z() < z_min * cos_pitch ||
+           x.z() > z_max * cos_pitch;
   }
 
   // Velocity of a material point of the turning vanes (or disc) at lab position r: Omega z x r.

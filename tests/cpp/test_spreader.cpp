@@ -82,7 +82,7 @@ TEST(Spreader, PitchedVaneIsAnIncline) {
   p.rotations = false;
   const double alpha = M_PI / 6, g = 9.81;
   const Derived d = derive(p);
-  const Vane vane{0.0, p.length, p.vane_z_min, p.vane_z_max, 1, alpha};
+  const Vane vane{0.0, p.length, p.vane_z_min, p.vane_z_max, 1, alpha, std::cos(alpha)};
   const TurningFrame f = vane.blade(0, 0.0);
   const double overlap = d.mass * g * std::sin(alpha) / p.kn;  // static overlap under N
   Beads b = test_setup::beads_at({f.to_lab(Vec3(0.5, p.radius - overlap, 0.0))});
