@@ -71,4 +71,5 @@ clean-runs:
 FORCE:
 
 -include mk/figures.mk
+-include mk/animation.mk
 -include mk/spreader.mk
