@@ -73,3 +73,7 @@ FORCE:
 -include mk/figures.mk
 -include mk/animation.mk
 -include mk/spreader.mk
+
+# The generated make fragments of the experiments need Python: on a fresh machine the packages
+# are installed first (make remakes these fragments before anything else).
+$(addprefix build/mk/,$(addsuffix .mk,$(RUN_EXPERIMENTS) spreader)): | $(DEPS_STAMP)
