@@ -82,15 +82,20 @@ def _c4(n):
 
 
 def _c8(n):
-    late = n["late I, median over layers"]
-    return (
-        f"I stays between about 0.01 and 0.07 (late median over the layers {late:.3f}) and does "
-        "not decrease: the shear rate ∂Vx/∂y stays a fixed fraction of Ω (fig. 4c) while the "
-        "flow thins out (h falls from 23 R to a few R), so the confinement depth h − y under the "
-        "√ shrinks and raises I, more so for the upper layers, which meet the top of the flow "
-        "first. Early on, the upper layers do sit near 0.01. The paper's decrease to 0.01 is not "
-        "reproduced over the whole passage of the flow (its caption's 't = 0.015 s' may be a "
-        "shorter window than the Ωt ≈ 2.8 rad, 0.053 s, read here).")
+    early = n["early I (median, first third) per layer"]
+    late = n["late I (median, last third) per layer"]
+    rising = [layer for layer in early if late[layer] >= early[layer]]
+    falling = [layer for layer in early if late[layer] < early[layer]]
+    text = (f"I stays of order 0.01-0.05 (late medians {', '.join(f'{k}: {v:.3f}' for k, v in late.items())}). "
+            f"It does not decrease in {', '.join(rising)}")
+    if falling:
+        text += f" (it does in {', '.join(falling)})"
+    return text + (
+        ". In the first layers the shear rate ∂Vx/∂y, set by the friction of the vane, stays a "
+        "fixed fraction of Ω (fig. 4c) while the flow thins out (h falls from 23 R to a few R): "
+        "the confinement depth h − y under the root shrinks, and I rises. The paper's steady "
+        "decrease to 0.01 is not reproduced over the passage of the flow read here "
+        "(Ωt up to about 2.8 rad, 0.053 s; its caption's 't = 0.015 s' may be a shorter window).")
 
 
 def _c9(n):

@@ -80,9 +80,9 @@ def free(runs_):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C1 not reproduced: the knee is there (slope 0.98 up to μ* = 0.28 on the full sweep, 3 "
-    "packings) but μeff does not saturate: slope 0.37 above μ*, μeff = 0.32 at μ = 0.4 and 0.46 "
-    "at μ = 0.8. Rolling beads at the wall are braked by the counter-rotating second layer, and "
+    "C1 not reproduced: the knee is there (slope 0.98 up to μ* ≈ 0.28 on the full sweep, 3 "
+    "packings) but μeff does not saturate: slope 0.3-0.37 above μ*, μeff ≈ 0.32 at μ = 0.4 and "
+    "0.43-0.46 at μ = 0.8. Rolling beads at the wall are braked by the counter-rotating second layer, and "
     "a stuck contact carries that braking up to μN (see figures/out/REPORT.md)."))
 def test_c1_friction_follows_mu_then_saturates(runs):
     v = claims.check_c1(runs["fig08"])
@@ -100,8 +100,8 @@ def test_c3_fluctuations_grow_above_mu_02(runs):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C4 in part: Rs falls with μ (0.88 at μ = 0.05 to 0.026 at μ = 0.8), but μeff at Rs → 0 is "
-    "0.46, not 0.33: μeff keeps growing with μ (same reading as C1)."))
+    "C4 in part: Rs falls with μ (0.88 at μ = 0.05 to 0.02-0.03 at μ = 0.8), but μeff at Rs → 0 "
+    "is 0.43-0.46, not 0.33: μeff keeps growing with μ (same reading as C1)."))
 def test_c4_sliding_ratio_falls_and_friction_saturates(runs):
     v = claims.check_c4(free(runs["fig08"]))
     assert v.holds, explain(v)
@@ -129,16 +129,16 @@ def test_c7_dissipation_saturates_independently_of_omega(runs):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C8 not reproduced: I stays about 0.02-0.07 over Ωt ≈ 0-2.8 rad and rises late in every "
-    "layer (y = R: 0.046 early, 0.052 late; median late over layers 0.04): the shear rate "
-    "scales with Ω while the flow thins, so the depth h − y under the root shrinks."))
+    "C8 not reproduced: I stays of order 0.01-0.05 over Ωt ≈ 0-2.8 rad and does not decrease "
+    "in the first layers (y = R: about 0.045 early, 0.05 late; y = 3 R rises too): the shear "
+    "rate scales with Ω while the flow thins, so the depth h − y under the root shrinks."))
 def test_c8_inertial_number_decreases_to_001(runs):
     v = claims.check_c8([rd for rd in runs["fig03"] if rd[0].value("vane.rpm") == 500])
     assert v.holds, explain(v)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C9 not reproduced: (∂Vx/∂x)/(∂Vx/∂y) ≈ 2.2 at both 500 and 700 rpm (∂Vx/∂x ≈ 0.88 Ω, "
+    "C9 not reproduced: (∂Vx/∂x)/(∂Vx/∂y) ≈ 2.2-2.4 at both 500 and 700 rpm (∂Vx/∂x ≈ 0.88 Ω, "
     "close to the sliding growth rate λΩ = 0.905 Ω of μ = 0.1; ∂Vx/∂y ≈ 0.38 Ω): both rates "
     "scale with Ω, so their ratio cannot grow past 5 above 600 rpm."))
 def test_c9_traction_over_shear_above_5_beyond_600_rpm(runs):
