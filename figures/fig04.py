@@ -34,7 +34,7 @@ def main():
     ax_ratio.axhline(0, color="k", linewidth=0.5)
     ax_ratio.set_xlabel(r"angular displacement $\Omega t$ (rad)")
     ax_ratio.set_ylabel(r"$(\partial V_x/\partial x) / (\partial V_x/\partial y)$")
-    ax_ratio.set_title("(c) traction / shear rate, mean over layers y = R … 7 R")
+    ax_ratio.set_title("(c) traction / shear rate, layers y = R … 7 R")
     ax_ratio.legend(loc="best")
     fig.suptitle(f"slab x = 33 R, mean of {len(runs) // len(rpms)} packings", fontsize=9)
     style.save(fig, "fig04")
