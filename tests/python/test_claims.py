@@ -3,7 +3,7 @@
 The reduced sweep takes fewer points of the same experiment files (same physics, same run ids),
 so runs already made by `make figures` are reused from build/runs/ and the ones made here serve
 the figures too. A run is (re)made when its file is missing or older than the engine or its
-experiment files. About 35 runs: some 3-5 minutes on 2 cores when none exists.
+experiment files. About 38 runs: some 3-5 minutes on 2 cores when none exists.
 
 The tolerance of each statement and the sentence of the paper it comes from are written beside
 it in figures/claims.py. A claim the model does not reproduce is an expected failure (strict)
@@ -32,7 +32,7 @@ if not ENGINE.exists():
 REDUCED = {
     "fig08": {"contact.mu_wall": [0.1, 0.2, 0.4, 0.8], "run.rotations": [True, False],
               "particles.seed": [1, 2]},
-    "fig10": {"contact.kt": [7500.0, 75000.0], "particles.seed": [1, 2]},
+    "fig10": {"contact.kt": [7500.0, 75000.0], "particles.seed": [1, 2, 3]},  # t(2 dof) = 4.3
     "fig12": {"contact.mu_wall": [0.1, 0.4, 0.8], "vane.rpm": [500, 700],
               "run.rotations": [True, False]},
     "fig03": {"vane.rpm": [500, 700], "particles.seed": [1]},
