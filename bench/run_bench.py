@@ -74,7 +74,7 @@ PERIOD = 60.0 / RPM
 # Settings of the other codes (the fastest found here, see docs/performance.md)
 LIGGGHTS_SKIN = 0.009
 LIGGGHTS_BOUNDARY = "m"
-LIGGGHTS_MESH = (1, 1)           # vane STL subdivisions along x and z
+LIGGGHTS_MESH = (11, 4)          # vane STL: 11 x 4 rectangles of 2 triangles each
 LAMMPS_SKIN = 0.006
 LAMMPS_BOUNDARY = "m"
 PROBE_EVERY = 100                # LIGGGHTS/LAMMPS sample the probe every this many steps (every 10
@@ -207,6 +207,7 @@ class Runner:
             if abs(got - v) > 1e-9 * abs(v):
                 sys.exit(f"run_bench: vanedem resolved {k} = {got}, the decks use {v}")
         self.checked = True
+        self.revision = f"{at['engine_version']} ({at['source_revision']})"
 
     def common_vars(self, duration, probefile):
         return {"kn": KN, "kt": KT, "mup": MU_BEAD, "muw": MU_WALL, "period": PERIOD, "dt": DT,
@@ -266,6 +267,8 @@ def comparison(args):
           f"mu = {MU_WALL}, mu' = {MU_BEAD}, {RPM} rpm, normal force "
           f"{'clamped at 0 (LAMMPS: not available, unclamped)' if args.clamp else 'not clamped'}",
           flush=True)
+    print(f"# load average at the start: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"(on {os.cpu_count()} cores)", flush=True)
     for k in range(1, args.reps + 1):
         prefix = r.packing(k)
         order = codes[(k - 1) % len(codes):] + codes[:(k - 1) % len(codes)]
@@ -277,7 +280,12 @@ def comparison(args):
                   f" (raw {x['mu_raw']:.4f})  x_mean(end) {x['xmean'] / R:7.2f} R", flush=True)
 
     print()
+    if "vanedem" in codes:
+        print(f"vanedem {r.revision}")
+    print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"(on {os.cpu_count()} cores)")
     base = statistics.median(x["loop"] for x in res[codes[0]])
+    base_cpu = statistics.median(x["cpu"] for x in res[codes[0]])
     rows = []
     stats = {}
     for c in codes:
@@ -292,14 +300,17 @@ def comparison(args):
         se_blk = math.sqrt(np.nansum(ses ** 2)) / len(ses)
         stats[c] = (mus, ses)
         rows.append(dict(code=c, med=med, lo=min(loops), hi=max(loops), ratio=med / base,
-                         bps=1500 * steps / med, cpu=cpu, mean=mus.mean(), raw=raw.mean(),
+                         bps=1500 * steps / med, cpu=cpu, cpu_ratio=cpu / base_cpu,
+                         mean=mus.mean(), raw=raw.mean(),
                          se_rep=se_rep, se_blk=se_blk,
                          xm=np.mean([x["xmean"] for x in res[c]]) / R))
     print(f"{'code':9s} {'median s':>9s} {'min':>8s} {'max':>8s} {'/' + codes[0]:>9s} "
-          f"{'bead-steps/s':>13s} {'cpu s':>8s}  mu_eff  ±SE(reps) ±SE(blocks)   raw  x_mean(end)")
+          f"{'bead-steps/s':>13s} {'cpu s':>8s} {'cpu/':>5s}  mu_eff  ±SE(reps) ±SE(blocks)   raw  "
+          f"x_mean(end)")
     for w in rows:
         print(f"{w['code']:9s} {w['med']:9.3f} {w['lo']:8.3f} {w['hi']:8.3f} {w['ratio']:9.2f} "
-              f"{w['bps']:13.3e} {w['cpu']:8.3f}  {w['mean']:.4f}  {w['se_rep']:.4f}    "
+              f"{w['bps']:13.3e} {w['cpu']:8.3f} {w['cpu_ratio']:5.2f}  {w['mean']:.4f}  "
+              f"{w['se_rep']:.4f}    "
               f"{w['se_blk']:.4f}    {w['raw']:.4f}  {w['xm']:7.2f} R")
     print()
     for c in codes[1:]:
@@ -314,16 +325,17 @@ def comparison(args):
     if others:
         best = min(others, key=lambda w: w["med"])
         print(f"{codes[0]} is {best['med'] / base:.2f}x as fast as the faster other code "
-              f"({best['code']})")
+              f"({best['code']}) in loop time, {best['cpu_ratio']:.2f}x in process CPU time")
 
     print("\n<!-- markdown table -->")
     print(f"| code | median loop time (s) | min–max (s) | time / {codes[0]} | bead-steps/s | "
-          f"median process CPU (s) | μeff (mean of {args.reps}) | ±SE packings | ±SE blocks | "
-          f"μeff raw |")
-    print("|---|---|---|---|---|---|---|---|---|---|")
+          f"median process CPU (s) | CPU / {codes[0]} | μeff (mean of {args.reps}) | ±SE packings | "
+          f"±SE blocks | μeff raw |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
     for w in rows:
         print(f"| {w['code']} | {w['med']:.2f} | {w['lo']:.2f}–{w['hi']:.2f} | {w['ratio']:.2f} | "
-              f"{w['bps']:.3g} | {w['cpu']:.2f} | {w['mean']:.4f} | {w['se_rep']:.4f} | "
+              f"{w['bps']:.3g} | {w['cpu']:.2f} | {w['cpu_ratio']:.2f} | {w['mean']:.4f} | "
+              f"{w['se_rep']:.4f} | "
               f"{w['se_blk']:.4f} | {w['raw']:.4f} |")
     return 0
 
@@ -391,6 +403,8 @@ def scaling(args):
         rows.append((n, s, steps, med, med / (n * steps), float(np.mean(contacts))))
     c0 = rows[0][4]
     print()
+    print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"(on {os.cpu_count()} cores)")
     print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'median s':>9s} {'ns/bead-step':>13s} "
           f"{'bead-steps/s':>13s} {'cost / ' + str(rows[0][0]):>12s} {'contacts/bead':>14s}")
     for n, s, steps, med, c, z in rows:
