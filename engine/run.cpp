@@ -195,9 +195,13 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
     std::fprintf(stderr, "\r t = %.4f s: %s after %lld steps in %s (%.3g bead-steps/s)%30s\n", sim.time(),
                  end_reason.c_str(), sim.steps(), format_seconds(wall).c_str(),
                  static_cast<double>(sim.steps()) * static_cast<double>(n_beads) / wall, "");
-  write_output(h5, ex, sim, rec, end_reason, wall);
-  h5.close();
-  temp.commit();
+  try {
+    write_output(h5, ex, sim, rec, end_reason, wall);
+    h5.close();
+    temp.commit();
+  } catch (const std::exception& e) {  // the temporary file is removed on the way out
+    throw std::runtime_error(options.output + ": cannot write the output, no file written: " + e.what());
+  }
   write_xdmf_beside(options.output);  // OUT.xmf for ParaView when the run has snapshots
   return 0;
 }
