@@ -53,21 +53,16 @@ Simulation::Simulation(const Params& params, Beads beads)
 
 void Simulation::step() {
   const double h = 0.5 * d_.dt;
-  kick(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
-  drift(beads_, d_.dt);
-  ++steps_;
-  time_ = static_cast<double>(steps_) * d_.dt;
   // The velocity-dependent forces (dashpot, tangential increment) see the velocities predicted
   // at the new time with the old forces, v + h F/m: the half-step velocity would lag by dt/2
   // and make the restitution err by O(dt) (1-2 % at dt = tc/50), the prediction by O(dt^2).
-  predicted_velocity_ = beads_.velocity;
-  predicted_spin_ = beads_.spin;
-  kick(predicted_velocity_, predicted_spin_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
+  kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, h, d_.dt, d_.mass,
+                     d_.inertia, p_.rotations);
+  ++steps_;
+  time_ = static_cast<double>(steps_) * d_.dt;
   compute_forces();
-  kick(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
-  for (std::size_t k = 0; k < beads_.size(); ++k)
-    if (!std::isfinite(beads_.velocity[k].squaredNorm() + beads_.spin[k].squaredNorm()))
-      blow_up(static_cast<int>(k), "its velocity or spin is not finite");
+  const long bad = kick_and_check(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
+  if (bad >= 0) blow_up(static_cast<int>(bad), "its velocity or spin is not finite");
 }
 
 void Simulation::compute_forces() {
@@ -85,9 +80,6 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::pair_forces() {
-  for (std::size_t k = 0; k < beads_.size(); ++k)
-    if (!std::isfinite(beads_.position[k].squaredNorm()))
-      blow_up(static_cast<int>(k), "its position is not finite");
   neighbours_.update(beads_.position);
   const double R = p_.radius, contact2 = 4.0 * R * R;
   const Vane::Frame frame = vane_.frame(time_);
