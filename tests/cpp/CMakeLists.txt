@@ -11,6 +11,7 @@ set(VANEDEM_TESTS
   test_packing
   test_determinism
   test_input_errors
+  test_fuzz_regressions
   test_spreader
 )
 foreach(t ${VANEDEM_TESTS})

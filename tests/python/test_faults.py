@@ -8,7 +8,8 @@ blow-up stops with exit 3 and names the step, the bead and its state; the same e
 the same datasets, bit for bit.
 
 Every run here is small (tens to a few hundred beads, milliseconds of simulated time).
-The module is skipped if the engine has not been built.
+The module is skipped if the engine has not been built. The disk tests mount small tmpfs
+file systems, so they need root (and mount permission) and are skipped otherwise.
 """
 import hashlib
 import os
@@ -23,7 +24,8 @@ from pathlib import Path
 import pytest
 
 REPO = Path(__file__).resolve().parents[2]
-ENGINE = REPO / "build" / "bin" / "vanedem"
+# VANEDEM_ENGINE=path runs these tests against another build (e.g. build-asan/bin/vanedem).
+ENGINE = Path(os.environ.get("VANEDEM_ENGINE", REPO / "build" / "bin" / "vanedem"))
 
 if not (ENGINE.is_file() and os.access(ENGINE, os.X_OK)):
     pytest.skip(f"{ENGINE} is not built (make engine)", allow_module_level=True)
@@ -292,6 +294,7 @@ def test_unwritable_output_directory(tmp_path, unwritable_dir, long_experiment):
     elapsed = time.monotonic() - t0
     assert r.returncode == 2, (r.returncode, r.stderr)
     assert str(out) in r.stderr and "cannot create the output file" in r.stderr, r.stderr
+    assert re.search(r"Read-only file system|Permission denied", r.stderr), r.stderr  # why
     assert r.stderr.count("\n") == 1, r.stderr
     assert elapsed < 0.5 * _measured_duration(long_experiment, tmp_path), "refused only after the run"
     assert list(unwritable_dir.iterdir()) == []
@@ -333,8 +336,8 @@ def test_full_disk(tmp_path, small_disk, long_experiment):
     before = sha256(finished)
     out = small_disk / "run.h5"
     r = run(long_experiment, out)
-    assert r.returncode != 0
-    assert str(out) in r.stderr and re.search(r"disk full|No space left", r.stderr), r.stderr
+    assert r.returncode == 1, (r.returncode, r.stderr)  # an exit, not a crash (HDF5 at exit)
+    assert str(out) in r.stderr and "No space left on device" in r.stderr, r.stderr
     assert r.stderr.strip().count("\n") == 0, r.stderr  # one line
     assert not out.exists()
     assert part_files(out) == []
@@ -343,19 +346,20 @@ def test_full_disk(tmp_path, small_disk, long_experiment):
 
 def test_disk_already_full(tmp_path, small_disk):
     """Not even the temporary file can be written."""
-    filler = small_disk / "filler"
-    with open(filler, "wb") as f:
-        try:
-            while True:
-                f.write(b"\0" * 4096)
-                f.flush()
-        except OSError:
-            pass
+    fd = os.open(small_disk / "filler", os.O_WRONLY | os.O_CREAT)
+    try:
+        while True:
+            os.write(fd, b"\0" * 4096)
+    except OSError:
+        pass
+    finally:
+        os.close(fd)
     exp = write(tmp_path / "short.toml", SHORT_RUN)
     out = small_disk / "run.h5"
     r = run(exp, out)
-    assert r.returncode != 0
-    assert str(out) in r.stderr, r.stderr
+    assert r.returncode == 2, (r.returncode, r.stderr)
+    assert str(out) in r.stderr and "No space left on device" in r.stderr, r.stderr
+    assert r.stderr.strip().count("\n") == 0, r.stderr
     assert not out.exists() and part_files(out) == []
 
 
