@@ -19,7 +19,9 @@ Noise of mu_eff: each run's mean is Sum T / Sum N over the run; its standard err
 (b) over the repetitions, whose packings differ, as the standard deviation of the run means over
 sqrt(reps). Two codes agree when the mean of their paired (same packing) differences is within
 2 standard errors of zero, the standard error taken as the larger of (b) for the differences and
-(a) combined over the runs.
+(a) combined over the runs. LIGGGHTS and LAMMPS cap |T| at mu |N| even when N < 0, where SPEC
+(and vanedem) set T = 0: their compared mean counts |T| of the contacts with N > 0 only; their
+plain Sum|T| / Sum N is printed as "raw" (docs/performance.md, "Where the other codes differ").
 
 Scaling mode: vanedem only, at 1500, 15 000 and 150 000 beads: the same flow in a box scaled by
 s = (N/1500)^(1/2) across the vane (y) and in height (z), x in [0, 33 R] as in the paper, the vane's
@@ -60,7 +62,6 @@ MU_BEAD = 0.2
 RPM = 500.0
 LP, ZMIN, ZMAX = 0.99, -0.24, 0.15
 PROBE = (0.15 - 0.03, 0.15 + 0.03, 0.009, 0.069)   # x_lo, x_hi, z_lo, z_hi (vane frame)
-G = 9.81
 
 MASS = 4.0 / 3.0 * math.pi * R ** 3 * RHO
 KT = 2.0 * (1.0 - NU) / (2.0 - NU) * KN
@@ -393,6 +394,7 @@ def scaling(args):
                 times.append(float(f.attrs["wall_time"]))
                 steps = int(f.attrs["steps"])
                 nb = int(f.attrs["bead_count"])
+                revision = f"{f.attrs['engine_version']} ({f.attrs['source_revision']})"
                 # bead-bead contacts per bead and step (pp_contacts: sums over the steps)
                 contacts.append(float(f["series/pp_contacts"][:].sum()) / (nb * steps))
             if not args.keep:
@@ -403,6 +405,7 @@ def scaling(args):
         rows.append((n, s, steps, med, med / (n * steps), float(np.mean(contacts))))
     c0 = rows[0][4]
     print()
+    print(f"vanedem {revision}")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(on {os.cpu_count()} cores)")
     print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'median s':>9s} {'ns/bead-step':>13s} "
