@@ -5,6 +5,7 @@
 #   make check           C++ tests (ctest) and Python tests and claim checks (pytest)
 #   make check SANITIZE=1  the C++ tests built with AddressSanitizer + UBSan (in build-asan/)
 #   make figures         every figure and figures/out/REPORT.md (see mk/figures.mk)
+#   make fuzz            the libFuzzer targets of the TOML and CSV readers, 60 s each (mk/fuzz.mk)
 #   make clean           remove build products (not the runs: make clean-runs)
 
 SHELL := /bin/bash
@@ -71,6 +72,7 @@ clean-runs:
 FORCE:
 
 -include mk/figures.mk
+-include mk/fuzz.mk
 -include mk/animation.mk
 -include mk/spreader.mk
 

@@ -75,11 +75,43 @@ void assign(Params& p, const ParamKey& key, const toml::value& v, const std::str
       key.member);
 }
 
+// The 1-based line of the first byte that is not valid UTF-8 (RFC 3629: no overlong forms, no
+// surrogates, nothing above U+10FFFF), or 0 if the text is valid. TOML files must be UTF-8, and
+// toml11 3.7.1 (Debian 12) reads out of bounds when it reports an invalid sequence inside a
+// literal string (toml11 issue 199, fixed in 3.8), so the text is checked before toml11 sees it.
+std::size_t invalid_utf8_line(const std::string& text) {
+  std::size_t line = 1;
+  const auto* s = reinterpret_cast<const unsigned char*>(text.data());
+  const std::size_t n = text.size();
+  for (std::size_t i = 0; i < n;) {
+    const unsigned c = s[i];
+    if (c == '\n') ++line;
+    if (c < 0x80) { ++i; continue; }
+    std::size_t len;
+    unsigned lo = 0x80, hi = 0xBF;  // the allowed range of the second byte
+    if (c >= 0xC2 && c <= 0xDF) len = 2;
+    else if (c >= 0xE0 && c <= 0xEF) { len = 3; if (c == 0xE0) lo = 0xA0; if (c == 0xED) hi = 0x9F; }
+    else if (c >= 0xF0 && c <= 0xF4) { len = 4; if (c == 0xF0) lo = 0x90; if (c == 0xF4) hi = 0x8F; }
+    else return line;
+    if (i + len > n || s[i + 1] < lo || s[i + 1] > hi) return line;
+    for (std::size_t k = 2; k < len; ++k)
+      if (s[i + k] < 0x80 || s[i + k] > 0xBF) return line;
+    i += len;
+  }
+  return 0;
+}
+
 toml::value parse_file(const std::string& path) {
-  std::ifstream probe(path);
-  if (!probe) throw InputError(path + ": cannot read the experiment file");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path + ": cannot read the experiment file");
+  std::stringstream buffer;
+  buffer << in.rdbuf();
+  const std::string text = buffer.str();
+  if (const std::size_t line = invalid_utf8_line(text))
+    throw InputError(path + ":" + std::to_string(line) + ": not valid UTF-8 (TOML files must be UTF-8)");
   try {
-    return toml::parse(path);
+    std::istringstream source(text);
+    return toml::parse(source, path);
   } catch (const toml::syntax_error& e) {
     std::string what = e.what();
     what = what.substr(0, what.find('\n'));
@@ -158,6 +190,7 @@ void apply_override(const std::string& option, Experiment& ex) {
   const std::string name = option.substr(0, eq), text = option.substr(eq + 1);
   const ParamKey* key = find_param_key(name);
   if (!key) throw InputError(where + ": unknown key '" + name + "'");
+  if (invalid_utf8_line(text)) throw InputError(where + ": not valid UTF-8");
   toml::value value;
   try {
     std::istringstream in("value = " + text);

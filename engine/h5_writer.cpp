@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 #include "errors.hpp"
@@ -11,12 +13,23 @@ namespace {
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: " + what);
 }
+// Why a write failed, as far as the system says (HDF5's file driver leaves errno set).
+std::string reason(int err) {
+  if (err == ENOSPC || err == EDQUOT) return "disk full: " + std::string(std::strerror(err));
+  return err != 0 ? std::strerror(err) : "disk full?";
+}
 }  // namespace
 
 H5Writer::H5Writer(const std::string& path) : path_(path) {
+  // No HDF5 clean-up at exit: after a failed write (a full disk) the file cannot be closed, and
+  // HDF5's atexit handler would close it again and crash (SIGSEGV in H5F__close_cb, HDF5 1.10).
+  // Every file is closed explicitly, and the process is ending anyway.
+  H5dont_atexit();
   H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);  // errors are reported by the exceptions below
+  errno = 0;
   file_ = H5Fcreate(path.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-  if (file_ < 0) throw InputError(path + ": cannot create the output file");
+  if (file_ < 0)
+    throw InputError(path + ": cannot create the output file" + (errno ? std::string(" (") + std::strerror(errno) + ")" : ""));
 }
 
 H5Writer::~H5Writer() {
@@ -25,10 +38,11 @@ H5Writer::~H5Writer() {
 
 void H5Writer::close() {
   if (file_ < 0) return;
+  errno = 0;
   const herr_t flushed = H5Fflush(file_, H5F_SCOPE_GLOBAL);
   const herr_t closed = H5Fclose(file_);
   file_ = -1;
-  check(flushed < 0 ? flushed : closed, "cannot write " + path_ + " (disk full?)");
+  check(flushed < 0 ? flushed : closed, "cannot write " + path_ + " (" + reason(errno) + ")");
 }
 
 void H5Writer::group(const std::string& name) {
@@ -55,9 +69,11 @@ void H5Writer::write(const std::string& name, long type, const void* data, const
   H5Pclose(plist);
   H5Sclose(space);
   check(set, "cannot create dataset " + name);
+  errno = 0;
   const herr_t st = total > 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
+  const int err = errno;
   H5Dclose(set);
-  check(st, "cannot write dataset " + name + " (disk full?)");
+  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(err) + ")");
 }
 
 void H5Writer::dataset(const std::string& name, const std::vector<double>& data, const std::vector<std::size_t>& dims) {

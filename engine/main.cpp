@@ -85,20 +85,22 @@ int main(int argc, char** argv) {
       return 1;
     }
   }
+  const bool progress = !quiet && ::isatty(STDERR_FILENO);
+  const char* after_progress = progress ? "\n" : "";  // ends the progress line first
   try {
     const vanedem::Experiment ex = vanedem::load_experiment(experiment, overrides);
     vanedem::RunOptions options;
     options.output = output;
-    options.progress = !quiet && ::isatty(STDERR_FILENO);
+    options.progress = progress;
     return vanedem::run_experiment(ex, options);
   } catch (const vanedem::InputError& e) {
     std::fprintf(stderr, "vanedem: %s\n", e.what());
     return 2;
   } catch (const vanedem::BlowUp& e) {
-    std::fprintf(stderr, "\nvanedem: %s: %s\n", experiment.c_str(), e.what());
+    std::fprintf(stderr, "%svanedem: %s: %s\n", after_progress, experiment.c_str(), e.what());
     return 3;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "\nvanedem: %s: %s\n", experiment.c_str(), e.what());
+    std::fprintf(stderr, "%svanedem: %s: %s\n", after_progress, experiment.c_str(), e.what());
     return 1;
   }
 }

@@ -52,13 +52,15 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   const int n = static_cast<int>(positions.size());
   built_at_ = positions;
   // 1. The cell of every bead. Beads beyond the grid's range (2^20 cells from the origin) share
-  //    the edge cell: correct, only slower.
+  //    the edge cell: correct, only slower. (Clamped as doubles: the conversion of a huge one is
+  //    undefined.)
   cell_.resize(n);
   const double inv = 1.0 / cell_size_;
   for (int k = 0; k < n; ++k)
     for (int a = 0; a < 3; ++a)
-      cell_[k][a] = std::clamp<std::int64_t>(static_cast<std::int64_t>(std::floor(positions[k][a] * inv)),
-                                             -kCellOffset + 1, kCellOffset - 2);
+      cell_[k][a] = static_cast<std::int64_t>(std::clamp(std::floor(positions[k][a] * inv),
+                                                         static_cast<double>(-kCellOffset + 1),
+                                                         static_cast<double>(kCellOffset - 2)));
   // 2. Beads grouped by cell (a counting sort through an open-addressing table of cells).
   std::size_t size = 16;
   while (size < 2 * static_cast<std::size_t>(n) + 1) size <<= 1;
@@ -85,48 +87,47 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
     const std::size_t h = bead_slot_[k];
     members_[table_start_[h] + table_count_[h]++] = k;
   }
-  // 3. Pairs within the cutoff, grouped by the bead i whose cell they were found from (its own
-  //    cell with the beads after it, and its half shell).
-  old_pairs_.swap(pairs_);
-  old_start_.swap(start_);
+  // 3. The contact history of the touching pairs of the old list, grouped by their bead i.
+  history_start_.assign(n + 1, 0);
+  for (const BeadPair& p : pairs_)
+    if (p.touching) ++history_start_[p.i + 1];
+  for (int k = 0; k < n; ++k) history_start_[k + 1] += history_start_[k];
+  history_.resize(history_start_[n]);
+  history_fill_.assign(history_start_.begin(), history_start_.end() - 1);
+  for (const BeadPair& p : pairs_)
+    if (p.touching) history_[history_fill_[p.i]++] = p;
+  // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
+  //    so that each pair is found once and the pairs of a neighbourhood lie together.
   pairs_.clear();
-  start_.assign(n + 1, 0);
   const double cut2 = cutoff_ * cutoff_;
-  auto consider = [&](int i, int j) {
-    if ((positions[i] - positions[j]).squaredNorm() < cut2) pairs_.push_back(BeadPair{std::min(i, j), std::max(i, j)});
-  };
-  for (int i = 0; i < n; ++i) {
-    start_[i] = static_cast<int>(pairs_.size());
-    {
-      const std::size_t h = bead_slot_[i];
-      for (int s = table_start_[h], e = s + table_count_[h]; s < e; ++s)
-        if (members_[s] > i) consider(i, members_[s]);
-    }
+  for (std::size_t h = 0; h < size; ++h) {
+    if (table_key_[h] == kEmpty) continue;
+    const int s0 = table_start_[h], e0 = s0 + table_count_[h];
+    for (int a = s0; a < e0; ++a)
+      for (int b = a + 1; b < e0; ++b) consider(positions, members_[a], members_[b], cut2);
+    const auto& c = cell_[members_[s0]];
     for (const auto& d : kHalfShell) {
-      const std::size_t h = slot(pack_cell(cell_[i][0] + d[0], cell_[i][1] + d[1], cell_[i][2] + d[2]));
-      if (table_key_[h] == kEmpty) continue;
-      for (int s = table_start_[h], e = s + table_count_[h]; s < e; ++s) consider(i, members_[s]);
+      const std::size_t h2 = slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
+      if (table_key_[h2] == kEmpty) continue;
+      const int s1 = table_start_[h2], e1 = s1 + table_count_[h2];
+      for (int a = s0; a < e0; ++a)
+        for (int b = s1; b < e1; ++b) consider(positions, members_[a], members_[b], cut2);
     }
   }
-  start_[n] = static_cast<int>(pairs_.size());
-  // 4. Carry the contact history of the touching pairs: a pair was listed under one of its two
-  //    beads in the old list.
-  if (old_start_.size() != start_.size()) return;
-  auto find_old = [&](int owner, int other) -> const BeadPair* {
-    for (int s = old_start_[owner]; s < old_start_[owner + 1]; ++s) {
-      const BeadPair& o = old_pairs_[s];
-      if (o.i + o.j - owner == other) return &o;
-    }
-    return nullptr;
-  };
+  // 5. Carry the history of the pairs that were touching.
+  if (history_.empty()) return;
   for (BeadPair& p : pairs_) {
-    const BeadPair* o = find_old(p.i, p.j);
-    if (!o) o = find_old(p.j, p.i);
-    if (o && o->touching) {
-      p.spring = o->spring;
-      p.touching = true;
-    }
+    for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
+      if (history_[s].j == p.j) {
+        p.spring = history_[s].spring;
+        p.touching = true;
+        break;
+      }
   }
+}
+
+void NeighbourList::consider(const std::vector<Vec3>& positions, int a, int b, double cut2) {
+  if ((positions[a] - positions[b]).squaredNorm() < cut2) pairs_.push_back(BeadPair{std::min(a, b), std::max(a, b)});
 }
 
 }  // namespace vanedem

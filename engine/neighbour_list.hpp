@@ -31,8 +31,11 @@ class NeighbourList {
   void build(const std::vector<Vec3>& positions);
   std::size_t slot(std::uint64_t key) const;  // the table slot of a cell key (or the empty slot for it)
   double cutoff_, half_skin2_, cell_size_;
-  std::vector<BeadPair> pairs_, old_pairs_;
-  std::vector<int> start_, old_start_;  // pairs_[start_[i] .. start_[i+1]) were found from bead i
+  void consider(const std::vector<Vec3>& positions, int a, int b, double cut2);
+  std::vector<BeadPair> pairs_;
+  std::vector<BeadPair> history_;   // touching pairs at the last build, grouped by their bead i
+  std::vector<int> history_start_;  // history_[history_start_[i] .. history_start_[i+1])
+  std::vector<int> history_fill_;
   std::vector<Vec3> built_at_;
   // hashed cell grid
   std::vector<std::array<std::int64_t, 3>> cell_;

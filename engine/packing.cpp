@@ -77,10 +77,15 @@ class OverlapGrid {
   }
 
  private:
+  // Cell indices are clamped to +-2^40 as doubles, before the conversion, which is undefined
+  // beyond 2^63 (a coordinate of 1e300 m, or a tiny radius) and for NaN: far-away beads share
+  // the edge cell, which is correct, only slower.
   std::array<std::int64_t, 3> cell(const Vec3& x) const {
-    return {static_cast<std::int64_t>(std::floor(x.x() * inv_)),
-            static_cast<std::int64_t>(std::floor(x.y() * inv_)),
-            static_cast<std::int64_t>(std::floor(x.z() * inv_))};
+    auto index = [&](double c) {
+      const double f = std::floor(c * inv_);
+      return static_cast<std::int64_t>(f < 0x1p40 ? (f > -0x1p40 ? f : -0x1p40) : 0x1p40);
+    };
+    return {index(x.x()), index(x.y()), index(x.z())};
   }
   static std::uint64_t key(std::int64_t a, std::int64_t b, std::int64_t c) {
     return (static_cast<std::uint64_t>(a & 0x1fffff) << 42) |

@@ -62,7 +62,7 @@ void Simulation::step() {
   time_ = static_cast<double>(steps_) * d_.dt;
   compute_forces();
   const long bad = kick_and_check(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
-  if (bad >= 0) blow_up(static_cast<int>(bad), "its velocity or spin is not finite");
+  if (bad >= 0) blow_up(static_cast<int>(bad), "has a velocity or spin that is not finite");
 }
 
 void Simulation::compute_forces() {
@@ -104,7 +104,7 @@ void Simulation::pair_forces() {
     const double overlap = 2.0 * R - r;
     if (overlap > max_overlap_) {
       max_overlap_ = overlap;
-      if (overlap > blow_up_overlap_) blow_up(i, "it overlaps bead " + std::to_string(j));
+      if (overlap > blow_up_overlap_) blow_up(i, "overlaps bead " + std::to_string(j));
     }
     const Vec3 u = v[i] - v[j] - R * (w[i] + w[j]).cross(n);
     const Vec3 spring = pair.touching ? carry_spring_to_plane(pair.spring, n) : Vec3::Zero();
@@ -137,7 +137,7 @@ void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Ve
   const double overlap = R - distance;
   if (overlap > max_overlap_) {
     max_overlap_ = overlap;
-    if (overlap > blow_up_overlap_) blow_up(static_cast<int>(k), std::string("it overlaps ") + what);
+    if (overlap > blow_up_overlap_) blow_up(static_cast<int>(k), std::string("overlaps ") + what);
   }
   const Vec3& x = beads_.position[k];
   const Vec3 contact = x - distance * n;  // lab frame, on the plane
@@ -159,7 +159,8 @@ void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Ve
 }
 
 void Simulation::release(WallContact& wc) {
-  if (wc.touching) tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
+  if (!wc.touching) return;
+  tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
   wc = WallContact{};
 }
 
