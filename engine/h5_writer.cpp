@@ -2,6 +2,8 @@
 
 #include <hdf5.h>
 
+#include <algorithm>
+
 #include <cerrno>
 #include <cstring>
 #include <stdexcept>
@@ -59,8 +61,10 @@ void H5Writer::write(const std::string& name, long type, const void* data, const
   hsize_t total = 1;
   for (auto x : d) total *= x;
   if (d.size() >= 2 && total > 4096) {  // large arrays: chunked and compressed
+    // Chunks of whole rows, about 64 k values each (a snapshot of 1500 beads is one row).
     std::vector<hsize_t> chunk(d);
-    chunk[0] = 1;
+    const hsize_t row = total / d[0];
+    chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(d[0], 65536 / std::max<hsize_t>(row, 1)));
     H5Pset_chunk(plist, static_cast<int>(chunk.size()), chunk.data());
     H5Pset_shuffle(plist);
     H5Pset_deflate(plist, 4);
