@@ -4,6 +4,7 @@
 
 #include <chrono>
 #include <csignal>
+#include <ctime>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -61,7 +62,7 @@ void write_parameters(H5Writer& h5, const Params& p) {
 }
 
 void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, const Recorder& rec,
-                  const std::string& end_reason, double wall_time) {
+                  const std::string& end_reason, double wall_time, double cpu_time) {
   const Derived& d = sim.derived();
   write_parameters(h5, sim.params());
   h5.attribute("contact.kt_resolved", d.kt);
@@ -80,6 +81,7 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   h5.attribute("max_overlap", sim.max_overlap());
   h5.attribute("neighbour_builds", sim.neighbours().builds());
   h5.attribute("wall_time", wall_time);
+  h5.attribute("cpu_time", cpu_time);
   h5.attribute("experiment_file", ex.path);
   h5.attribute("experiment_toml", ex.toml_text);
   std::string overrides;
@@ -159,6 +161,7 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
 
   using clock = std::chrono::steady_clock;
   const auto start = clock::now();
+  const std::clock_t cpu_start = std::clock();
   auto last_report = start;
   long long last_steps = 0;
   while (true) {
@@ -191,12 +194,13 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   }
   rec.finish(sim);
   const double wall = std::chrono::duration<double>(clock::now() - start).count();
+  const double cpu = static_cast<double>(std::clock() - cpu_start) / CLOCKS_PER_SEC;
   if (options.progress)
     std::fprintf(stderr, "\r t = %.4f s: %s after %lld steps in %s (%.3g bead-steps/s)%30s\n", sim.time(),
                  end_reason.c_str(), sim.steps(), format_seconds(wall).c_str(),
                  static_cast<double>(sim.steps()) * static_cast<double>(n_beads) / wall, "");
   try {
-    write_output(h5, ex, sim, rec, end_reason, wall);
+    write_output(h5, ex, sim, rec, end_reason, wall, cpu);
     h5.close();
     temp.commit();
   } catch (const std::exception& e) {  // the temporary file is removed on the way out

@@ -83,7 +83,7 @@ void Simulation::pair_forces() {
   neighbours_.update(beads_.position);
   const double R = p_.radius, contact2 = 4.0 * R * R;
   const Vane::Frame frame = vane_.frame(time_);
-  const double bin_width = p_.length / static_cast<double>(p_.radial_bins);
+  const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
   const auto& x = beads_.position;
   const auto& v = predicted_velocity_;
   const auto& w = predicted_spin_;
@@ -121,7 +121,7 @@ void Simulation::pair_forces() {
     tally_.elastic_energy += c.elastic_energy;
     const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
     if (xc >= 0.0 && xc < p_.length) {
-      const auto bin = std::min<long long>(static_cast<long long>(xc / bin_width), p_.radial_bins - 1);
+      const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), p_.radial_bins - 1);
       ++tally_.pp_contacts[bin];
       if (c.sliding) ++tally_.pp_sliding[bin];
     }
