@@ -73,7 +73,7 @@ inline ContactForce contact_force(const ContactParams& p, const ContactState& c,
     out.sliding = true;
     out.friction_loss = limit > 0.0 ? limit * (trial_len - cut_len) : 0.5 * p.kt * c.spring.squaredNorm();
   }
-  out.tangential = p.kt * (out.sliding ? limit / p.kt : trial_len);  // |T| = Kt |spring|
+  out.tangential = out.sliding ? limit : p.kt * trial_len;  // |T| = Kt |spring|
   out.force = normal * n - p.kt * out.spring;
   out.elastic_energy = 0.5 * p.kn * c.overlap * c.overlap + 0.5 * p.kt * out.spring.squaredNorm();
   return out;
