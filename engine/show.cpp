@@ -134,9 +134,25 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   line(out, "steps", steps ? std::to_string(std::llround(*steps)) : kMissing);
   line(out, "end_time", number_or_missing(h5, "end_time"), "s");
   line(out, "wall_time", number_or_missing(h5, "wall_time"), "s");
+  if (h5.number("cpu_time")) line(out, "cpu_time", number_or_missing(h5, "cpu_time"), "s");
+  line(out, "neighbour_builds", number_or_missing(h5, "neighbour_builds"));
+  line(out, "max_overlap", number_or_missing(h5, "max_overlap"), "m");
   line(out, "bead_steps_per_second",
        steps && beads && wall && *wall > 0 ? fmt(*steps * *beads / *wall) : kMissing);
   line(out, "mu_eff_mean", number_or_missing(h5, "mu_eff_mean"), "", "(Σ|T| / ΣN in the probe)");
+  if (h5.has_object("/series/probe_sum_Tx")) {  // the net friction |Σ_t ΣT| / Σ_t ΣN, from the series
+    const auto t = h5.read("/series/time");
+    const auto tx = h5.read("/series/probe_sum_Tx"), tz = h5.read("/series/probe_sum_Tz"),
+               n = h5.read("/series/probe_sum_N");
+    const double dt = h5.number("run.dt_resolved").value_or(0.0);
+    double sx = 0, sz = 0, sn = 0;
+    for (std::size_t r = 0; r < t.size() && dt > 0; ++r) {
+      const double w = r == 0 ? 1.0 : std::round((t[r] - t[r - 1]) / dt);  // steps in the row's interval
+      sx += w * tx[r], sz += w * tz[r], sn += w * n[r];
+    }
+    line(out, "net_friction_mean", sn > 0 ? fmt(std::hypot(sx, sz) / sn) : kMissing, "",
+         "(|ΣT| / ΣN in the probe, the vector sum)");
+  }
   line(out, "sliding_ratio_mean", number_or_missing(h5, "sliding_ratio_mean"), "", "(mean Rs in the probe)");
   if (h5.has_object("/snapshots/time"))
     line(out, "snapshots", std::to_string(h5.shape("/snapshots/time").at(0)));
