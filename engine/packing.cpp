@@ -45,9 +45,9 @@ class Rng {
 class OverlapGrid {
  public:
   explicit OverlapGrid(double radius) : r_(radius), inv_(1.0 / (2.0 * radius)) {}
-  // Index of a bead closer than 2R (times 1 - 1e-12) to x, or -1.
-  int overlapping(const Vec3& x, const std::vector<Vec3>& beads) const {
-    const double d2 = 4.0 * r_ * r_ * (1.0 - 1e-12);
+  // Calls f(j) for every bead j in the cells around x, until f returns true; returns that j, or -1.
+  template <class F>
+  int find_near(const Vec3& x, F&& f) const {
     const auto c = cell(x);
     for (int dx = -1; dx <= 1; ++dx)
       for (int dy = -1; dy <= 1; ++dy)
@@ -55,21 +55,14 @@ class OverlapGrid {
           auto it = cells_.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
           if (it == cells_.end()) continue;
           for (int j : it->second)
-            if ((beads[j] - x).squaredNorm() < d2) return j;
+            if (f(j)) return j;
         }
     return -1;
   }
-  // Calls f(j) for every bead j in the cells around x.
-  template <class F>
-  void for_each_near(const Vec3& x, const std::vector<Vec3>&, F&& f) const {
-    const auto c = cell(x);
-    for (int dx = -1; dx <= 1; ++dx)
-      for (int dy = -1; dy <= 1; ++dy)
-        for (int dz = -1; dz <= 1; ++dz) {
-          auto it = cells_.find(key(c[0] + dx, c[1] + dy, c[2] + dz));
-          if (it == cells_.end()) continue;
-          for (int j : it->second) f(j);
-        }
+  // Index of a bead closer than 2R (times 1 - 1e-12) to x, or -1.
+  int overlapping(const Vec3& x, const std::vector<Vec3>& beads) const {
+    const double d2 = 4.0 * r_ * r_ * (1.0 - 1e-12);
+    return find_near(x, [&](int j) { return (beads[j] - x).squaredNorm() < d2; });
   }
   void add(const Vec3& x, int index) {
     const auto c = cell(x);
@@ -154,11 +147,11 @@ Beads random_packing(const Params& p) {
     for (std::size_t k = 0; k < x.size(); ++k) grid.add(x[k], static_cast<int>(k));
     bool any = false;
     for (std::size_t i = 0; i < x.size(); ++i)
-      grid.for_each_near(x[i], x, [&](int j) {
-        if (j <= static_cast<int>(i)) return;
+      grid.find_near(x[i], [&](int j) {
+        if (j <= static_cast<int>(i)) return false;
         Vec3 d = x[i] - x[j];
         double r = d.norm();
-        if (r >= 2.0 * R) return;
+        if (r >= 2.0 * R) return false;
         any = true;
         if (r == 0.0) {
           d = Vec3(1.0, 0.0, 0.0);
@@ -167,6 +160,7 @@ Beads random_packing(const Params& p) {
         const Vec3 push = (0.5 * (2.0 * R - r) + margin) * d / r;
         x[i] = (x[i] + push).cwiseMax(lo).cwiseMin(hi);
         x[j] = (x[j] - push).cwiseMax(lo).cwiseMin(hi);
+        return false;  // every neighbour
       });
     if (!any) break;
     if (sweep == max_sweeps)
