@@ -27,6 +27,9 @@ TEXT = {
     "C9": "For Ω above 600 rpm, (∂Vx/∂x)/(∂Vx/∂y) > 5 [§3.2]",
     "C10": "At high μ, beads changing layer spin opposite (Rθ̇ > 0) to those of the first "
            "layer (Rθ̇ < 0) [§4, fig. 6]",
+    # not a claim of SPEC §6: C1 read on the net force (check_net_saturation)
+    "net": "The net friction |ΣT⃗|/ΣN follows μ below μ* and saturates near 0.3 above it "
+           "(C1 read on the vector sum of the tangential forces, not SPEC's Eq. 7)",
 }
 
 
@@ -61,16 +64,18 @@ def _means(runs, key, measure):
 
 # ------------------------------------------------------------------------- C1, C2 (fig. 8)
 
-def friction_knee(runs, bootstrap: int = 400):
-    """Piecewise-linear fit of μeff(μ) over the free-rotation ensemble, with bootstrap 95 %
-    intervals of the knee μ*, the plateau and the two slopes."""
+def friction_knee(runs, bootstrap: int = 400, measure=vd.run_mu_eff):
+    """Piecewise-linear fit of a run measure (μeff by default) against μ over the free-rotation
+    ensemble, with bootstrap 95 % intervals of the knee μ*, the plateau, the two slopes and
+    their ratio."""
     free = [(r, d) for r, d in runs if r.value("run.rotations") is True]
     x = np.array([r.value("contact.mu_wall") for r, _ in free], dtype=float)
-    y = np.array([vd.run_mu_eff(d) for _, d in free])
+    y = np.array([measure(d) for _, d in free])
     fit = stats.knee_fit(x, y)
     boot = stats.bootstrap_knee(x, y, samples=bootstrap)
     ci = {name: stats.interval([getattr(b, name) for b in boot])
           for name in ("knee", "plateau", "slope_below", "slope_above")}
+    ci["slope_ratio"] = stats.interval([b.slope_above / b.slope_below for b in boot])
     return fit, ci
 
 
@@ -107,6 +112,46 @@ def check_c2(runs) -> Verdict:
                "μeff (blocked) per μ": {float(m): (float(a), float(b))
                                         for m, a, b in zip(mu, mean, half)}}
     return Verdict("C2", all(parts.values()), numbers, parts)
+
+
+def _per_mu(runs, measure):
+    mu, mean, half, _ = _means(runs, "contact.mu_wall", measure)
+    return {float(m): (float(a), float(b)) for m, a, b in zip(mu, mean, half)}
+
+
+def net_ratio(data) -> float:
+    """|ΣT⃗| / Σ|T| of a run (1 when every tangential force points the same way)."""
+    return vd.run_net_friction(data) / vd.run_mu_eff(data)
+
+
+def check_net_saturation(runs) -> Verdict:
+    """C1 read on the net force: the same knee fit as check_c1 on |Σ_t ΣT⃗| / Σ_t ΣN of the
+    free-rotation runs. Raises vd.MissingSeries when a run file lacks the vector sum of T."""
+    fit, ci = friction_knee(runs, measure=vd.run_net_friction)
+    ratio = fit.slope_above / fit.slope_below
+    parts = {
+        # "a saturation of the effective friction coefficient" (§4): above μ* the slope is at
+        # most 0.3 of the slope below (a ratio rather than C1's absolute 0.2, since the net
+        # friction's slope below is itself under 1).
+        "slope above μ* ≤ 0.3 × slope below (saturation)": ratio <= 0.3,
+        # "towards a value here around 0.3" (§4): net friction at the knee in [0.25, 0.35].
+        "net friction at the knee within 0.3 ± 0.05": abs(fit.plateau - 0.3) <= 0.05,
+        # "around μ* ≈ 0.25" (§4): the knee within 0.25 ± 0.1, as in C1.
+        "μ* within 0.25 ± 0.1": abs(fit.knee - 0.25) <= 0.1,
+    }
+    free = [rd for rd in runs if rd[0].value("run.rotations") is True]
+    blocked = [rd for rd in runs if rd[0].value("run.rotations") is False]
+    numbers = {"μ*": fit.knee, "μ* 95 % CI": ci["knee"], "net friction at the knee": fit.plateau,
+               "net friction at the knee 95 % CI": ci["plateau"],
+               "slope below μ*": fit.slope_below, "slope below 95 % CI": ci["slope_below"],
+               "slope above μ*": fit.slope_above, "slope above 95 % CI": ci["slope_above"],
+               "slope above / slope below": ratio, "slope ratio 95 % CI": ci["slope_ratio"],
+               "fit rms": fit.rms,
+               "net friction (free) per μ": _per_mu(free, vd.run_net_friction),
+               "|ΣT⃗|/Σ|T| (free) per μ": _per_mu(free, net_ratio)}
+    if blocked:
+        numbers["|ΣT⃗|/Σ|T| (blocked) per μ"] = _per_mu(blocked, net_ratio)
+    return Verdict("net", all(parts.values()), numbers, parts)
 
 
 # ------------------------------------------------------------------------------ C3 (fig. 5)

@@ -1,4 +1,5 @@
-"""Fig. 5: effective friction μeff(t) = ΣT/ΣN in the probe, for μ = 0.1 … 0.5 (one packing)."""
+"""Fig. 5: effective friction μeff(t) = Σ|T|/ΣN (SPEC Eq. 7) in the probe, μ = 0.1 … 0.5
+(one packing)."""
 import numpy as np
 
 import style
@@ -21,7 +22,7 @@ def main():
                 linewidth=0.6)
     p = runs[0][1]
     ax.set_xlabel("time t (ms)")
-    ax.set_ylabel(r"effective friction $\mu_\mathrm{eff}(t) = \Sigma T / \Sigma N$")
+    ax.set_ylabel(r"effective friction $\mu_\mathrm{eff}(t) = \Sigma |T| / \Sigma N$")
     ax.set_title(f"probe x = 50 R, 1 ms blocks; μ' = {p['contact.mu_bead']:g}, "
                  f"Ω = {p['vane.rpm']:g} rpm; faint: probe under a quarter full", fontsize=8)
     ax.set_ylim(0, 0.65)

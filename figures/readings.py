@@ -17,7 +17,7 @@ CAPTIONS = {
     "fig04": "(a, b) The inertial numbers J = (∂Vy/∂y) R √(π/(3xΩ²(h − y))) and "
              "J' = (∂Vx/∂x) R √(π/(3ΩVx(h − y))) on the same slab; (c) the ratio of the traction "
              "rate ∂Vx/∂x to the shear rate ∂Vx/∂y, averaged over the layers, at 500 and 700 rpm.",
-    "fig05": "Effective friction ΣT/ΣN over the bead-vane contacts of the probe "
+    "fig05": "Effective friction Σ|T|/ΣN over the bead-vane contacts of the probe "
              "(x ∈ [40 R, 60 R], z ∈ [3 R, 23 R]) in 1 ms blocks, one packing per μ; the legend "
              "gives, relative to the mean, the standard deviation, the largest excursion and the "
              "standard deviation of the fast part (about a 5 ms moving mean), over the blocks "
@@ -32,11 +32,15 @@ CAPTIONS = {
              "per layer (2 R thick, counted from the vane) over the beads still on the vane, "
              "Ωt ∈ [0.3, 2.5] rad, for μ = 0.1 and 0.8. Error bars: standard error over the "
              "(bead, snapshot) samples, which are correlated, so the bars are lower bounds.",
-    "fig08": "Mean effective friction of each run (Σ_t ΣT / Σ_t ΣN over the probe), mean of the "
-             "packings with its 95 % interval, rotations free and blocked; thin line: the "
-             "continuous two-segment least-squares fit over the free-rotation ensemble.",
-    "fig09": "The free-rotation runs of fig. 8: mean effective friction against the mean "
-             "sliding ratio Rs = ⟨|ẋ − Rθ̇|/|ẋ|⟩ of the beads touching the vane in the probe.",
+    "fig08": "Mean effective friction of each run over the probe's bead-vane contacts, mean of "
+             "the packings with its 95 % interval: SPEC's μeff = Σ_t Σ|T| / Σ_t ΣN (Eq. 7, the "
+             "magnitudes of the tangential forces added), rotations free and blocked, and for "
+             "the free rotations the net friction |Σ_t ΣT⃗| / Σ_t ΣN (the magnitude of their "
+             "vector sum); thin lines: the continuous two-segment least-squares fits over the "
+             "free-rotation ensembles.",
+    "fig09": "The free-rotation runs of fig. 8: mean effective friction (dots: SPEC's "
+             "Σ|T|/ΣN; open triangles: the net friction |ΣT⃗|/ΣN) against the mean sliding ratio "
+             "Rs = ⟨|ẋ − Rθ̇|/|ẋ|⟩ of the beads touching the vane in the probe.",
     "fig10": "Mean effective friction at μ = 0.4 for Kt from 0.1 Kn to Kn (the default is "
              "2(1 − ν)/(2 − ν) Kn = 0.82 Kn), mean of the packings with 95 % intervals.",
     "fig11": "Share of the bead-bead contacts that are at the Coulomb limit, counted over every "
@@ -48,37 +52,87 @@ CAPTIONS = {
 }
 
 
-def reading(claim: str, verdict) -> str:
-    """Physical reading of a claim the runs do not reproduce ('' when it holds)."""
+def reading(claim: str, verdict, net=None) -> str:
+    """Physical reading of a claim the runs do not reproduce ('' when it holds). `net`: the
+    verdict of claims.check_net_saturation (C1 read on the net force), or None without it."""
     if verdict.holds:
         return ""
     write = READINGS.get(claim)
-    return write(verdict.numbers) if write else ""
+    if not write:
+        return ""
+    return write(verdict.numbers, net) if claim in NET_READINGS else write(verdict.numbers)
 
 
-def _c1(n):
-    return (
-        f"The transition is there: μeff follows μ (slope {n['slope below μ*']:.2f}) up to "
-        f"μ* = {n['μ*']:.2f}, where the beads at the wall start to roll (fig. 9: Rs falls from "
-        "about 0.9 to 0.1 between μ = 0.05 and 0.4). But above μ* the slope only falls to "
-        f"{n['slope above μ*']:.2f}: μeff keeps growing with μ instead of saturating. A bead "
-        "rolling alone on the vane needs only T/N = 1/(7λ) = 0.17, the value μeff(t) falls to at "
-        "the end of each run when the flow has thinned out to single beads (fig. 5). In the dense "
-        "flow the rolling of the first layer is frustrated: the second layer spins the other way "
-        "(fig. 7) and its contacts brake the first layer's spin, so a bead that rolls without "
-        "sliding needs a larger wall friction, which a stuck contact supplies up to μN. Raising μ "
-        "lets more of these frustrated contacts stay stuck with a larger T, so μeff rises with μ "
-        "while Rs goes to 0. The paper's plateau at 0.3 is not reproduced by this contact law; "
-        "the knee μ* and the change of slope are. (μeff is slightly above μ at small μ, by about "
-        "2 %: the normal force of Eq. 1 goes negative at the end of a collision and lowers ΣN.)")
+def _ci(pair) -> str:
+    return f"[{pair[0]:.3f}, {pair[1]:.3f}]"
 
 
-def _c4(n):
-    return (
+def _c1(n, net=None):
+    spec = (
+        f"Read as SPEC's Eq. 7, μeff = Σ|T|/ΣN, the transition is there: μeff follows μ (slope "
+        f"{n['slope below μ*']:.2f}) up to μ* = {n['μ*']:.2f}, where the beads at the wall start "
+        "to roll (fig. 9: Rs falls from about 0.9 to 0.1 between μ = 0.05 and 0.4). But above μ* "
+        f"the slope only falls to {n['slope above μ*']:.2f}: μeff keeps growing with μ instead "
+        "of saturating. ")
+    if net is None:
+        return spec + (
+            "(The net friction |ΣT⃗|/ΣN, which tells the magnitudes of the tangential forces from "
+            "their vector sum, is not in these run files: they were made by an engine older than "
+            "probe_sum_Tx/Tz.) A bead rolling alone on the vane needs only T/N = 1/(7λ) = 0.17; "
+            "in the dense flow the second layer spins the other way (fig. 7) and brakes the "
+            "first layer's rolling, and a stuck contact supplies that braking up to μN.")
+    m = net.numbers
+    per_mu = m["net friction (free) per μ"]
+    top = max(per_mu)
+    share = m["|ΣT⃗|/Σ|T| (free) per μ"]
+    blocked = m.get("|ΣT⃗|/Σ|T| (blocked) per μ", {})
+    means = {mu: value[0] for mu, value in share.items()}
+    verdict = ("the claim is reproduced" if net.holds
+               else "the claim is not reproduced either, as checked")
+    text = spec + (
+        "Read on the net force, |ΣT⃗|/ΣN (the magnitude of the vector sum of the same tangential "
+        f"forces), {verdict}: it follows μ (slope {m['slope below μ*']:.2f}) up to "
+        f"μ* = {m['μ*']:.3f} {_ci(m['μ* 95 % CI'])}, then its slope falls to "
+        f"{m['slope above μ*']:.3f} ({m['slope above / slope below']:.2f} of the slope below), "
+        f"at {m['net friction at the knee']:.3f} {_ci(m['net friction at the knee 95 % CI'])} "
+        f"at the knee and {per_mu[top][0]:.3f} ± {per_mu[top][1]:.3f} at μ = {top:g} (the "
+        "paper: 'a saturation ... towards a value here around 0.3'). "
+        "The two readings part where the tangential forces stop pointing one way: "
+        f"|ΣT⃗|/Σ|T| is {min(means.values()):.2f}-{max(means.values()):.2f} with rotations free "
+        f"(smallest at μ = {min(means, key=means.get):g})")
+    if blocked:
+        lo = min(v[0] for v in blocked.values())
+        text += f", but at least {lo:.3f} with rotations blocked, where every contact slides"
+    text += (
+        ". Above μ* the beads at the wall roll and their contacts stick; the tangential force of "
+        "a stuck contact is a spring (Kt on the accumulated δt) with no tangential dashpot (SPEC "
+        "§3), so it rings: its direction fluctuates about the mean. The magnitudes then add up "
+        "in Σ|T| (more so at larger μ, presumably because the Coulomb cap μN lets larger swings "
+        "stay stuck), "
+        "while the net force, what actually holds the flow back, saturates. The net plateau is "
+        "above the 0.17 (T/N = 1/(7λ)) of a bead rolling alone on the vane: in the dense flow "
+        "the second layer spins the other way (fig. 7) and brakes the first layer's rolling. "
+        "SPEC reads the paper's Eq. 7 as the sum of the magnitudes; the paper's plateau near 0.3 "
+        "matches the net force. The verdict above is SPEC's reading and stays a failure.")
+    return text + (" (μeff is slightly above μ at small μ, by about 2 %: the normal force of "
+                   "Eq. 1 goes negative at the end of a collision and lowers ΣN.)")
+
+
+def _c4(n, net=None):
+    text = (
         f"Rs does fall with μ (rank correlation {n['Spearman ρ(μ, Rs)']:.2f}), down to "
-        f"{n['smallest Rs']:.3f} at μ = {n['at μ']:g}, but μeff there is {n['μeff there']:.2f}, "
-        "not 0.33: with every bead at the wall rolling, μeff is set by how much the neighbours "
-        "brake the rolling (see C1), and that grows with μ.")
+        f"{n['smallest Rs']:.3f} at μ = {n['at μ']:g}, but SPEC's μeff = Σ|T|/ΣN there is "
+        f"{n['μeff there']:.2f}, not 0.33: it keeps growing with μ (see C1).")
+    if net is None:
+        return text + " (No net friction |ΣT⃗|/ΣN in these run files: older engine.)"
+    value = net.numbers["net friction (free) per μ"].get(n["at μ"])
+    if value is None:
+        return text
+    return text + (
+        f" The net friction |ΣT⃗|/ΣN there is {value[0]:.3f} ± {value[1]:.3f} (95 %), within "
+        f"{abs(value[0] - 0.33):.2f} of the paper's 0.33: read on the net force, the saturation "
+        "as Rs → 0 is reproduced; Σ|T| adds the ringing of the stuck tangential springs of the "
+        "rolling beads (see C1).")
 
 
 def _c8(n):
@@ -126,6 +180,7 @@ def _c6(n):
 
 
 READINGS = {"C1": _c1, "C4": _c4, "C6": _c6, "C8": _c8, "C9": _c9}
+NET_READINGS = {"C1", "C4"}   # readings that take the net-friction verdict too
 
 NOTES = {
     "C3": "The slow part of these fluctuations is a drift: above μ* μeff(t) is highest while the "

@@ -81,6 +81,40 @@ def verdict_word(v) -> str:
     return "**holds**" if v.holds else "**does not hold**"
 
 
+def net_key_numbers(net, verdict) -> str:
+    """The net-friction reading's numbers for the summary row of C1 or C4."""
+    n = net.numbers
+    if verdict.claim == "C1":
+        word = "saturates" if net.holds else "does not saturate as checked"
+        per_mu = n["net friction (free) per μ"]
+        top = max(per_mu)
+        return (f"; net |ΣT|/ΣN {word}: {n['net friction at the knee']:.3f} "
+                f"{fmt(n['net friction at the knee 95 % CI'])} at μ* = {n['μ*']:.3f} "
+                f"{fmt(n['μ* 95 % CI'])}, slope {n['slope above μ*']:.2f} above, "
+                f"{per_mu[top][0]:.3f} ± {per_mu[top][1]:.3f} at μ = {top:g}")
+    mu = verdict.numbers["at μ"]
+    value = n["net friction (free) per μ"].get(mu)
+    return f"; net |ΣT|/ΣN there {value[0]:.2f}" if value else ""
+
+
+def net_section(net, missing: str) -> list[str]:
+    """Lines of the net-friction reading under C1 (not SPEC's Eq. 7, not part of the verdict)."""
+    title = "#### The same runs read on the net force: " + claims.TEXT["net"]
+    if net is None:
+        return [title, "", f"Not available: {missing}", ""]
+    lines = [title, "",
+             "Not SPEC's definition and not part of the verdict above: |Σ_t ΣT⃗| / Σ_t ΣN, the "
+             "magnitude of the vector sum of the tangential forces over the probe's bead-vane "
+             "contacts (`probe_sum_Tx`, `probe_sum_Tz`), with the knee fit and the bootstrap of "
+             "C1. Statements checked (tolerances in `figures/claims.py`, "
+             "`check_net_saturation`; tested in `tests/python/test_claims.py`): "
+             + verdict_word(net) + ".", ""]
+    lines += [f"- {'✔' if ok else '✘'} {part}" for part, ok in net.parts.items()]
+    lines += ["", "Measured:", ""]
+    lines += [f"- {name}: {fmt(value)}" for name, value in net.numbers.items()]
+    return lines + [""]
+
+
 def main():
     verdicts = {}
     for claim, (figure, check) in CHECKS.items():
@@ -88,6 +122,12 @@ def main():
         if claim == "C3":   # fig. 5's claim, judged over all packings of the fig. 8 sweep
             runs = [rd for rd in runs if rd[0].value("run.rotations") is True]
         verdicts[claim] = check(runs)
+    net, missing = None, ""
+    try:
+        net = claims.check_net_saturation(vd.figure_runs("fig08"))
+    except vd.MissingSeries as error:   # runs made before the engine wrote the vector sum of T
+        missing = str(error)
+        print(f"report: no net-friction reading: {missing}")
     any_run = vd.figure_runs("fig08")[0][1]
     all_runs = sorted({run_file for figure, _, _ in FIGURES
                        for run_file in (str(vd.run_path(r)) for r, _ in vd.figure_runs(figure))})
@@ -108,7 +148,10 @@ def main():
         "|---|---|---|---|",
     ]
     for claim, v in verdicts.items():
-        cells = [claim, v.text, verdict_word(v), KEY_NUMBERS[claim](v.numbers)]
+        measured = KEY_NUMBERS[claim](v.numbers)
+        if net is not None and claim in ("C1", "C4"):
+            measured += net_key_numbers(net, v)
+        cells = [claim, v.text, verdict_word(v), measured]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
     for figure, title, figure_claims in FIGURES:
@@ -127,7 +170,9 @@ def main():
             for name, value in v.numbers.items():
                 lines.append(f"- {name}: {fmt(value)}")
             lines.append("")
-            text = readings.reading(claim, v)
+            if claim == "C1":
+                lines += net_section(net, missing)
+            text = readings.reading(claim, v, net)
             if text:
                 lines += [f"Reading: {text}", ""]
             if readings.note(claim):

@@ -34,6 +34,7 @@ def ordered_colours(n: int):
 
 FREE_STYLE = {"marker": "o", "linestyle": "-"}
 BLOCKED_STYLE = {"marker": "s", "linestyle": "--", "markerfacecolor": "none"}
+NET_STYLE = {"marker": "^", "linestyle": "-."}   # the net friction |ΣT|/ΣN (figs 8, 9)
 
 
 def save(fig, name: str) -> None:

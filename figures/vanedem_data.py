@@ -94,32 +94,119 @@ def _plain(value):
 
 # ----------------------------------------------------------------- friction at the wall (Eq. 7)
 
-def mu_eff(sum_T, sum_N) -> float:
-    """Force-weighted effective friction Σ|T| / ΣN (Eq. 7); NaN when ΣN = 0."""
-    total_N = float(np.nansum(sum_N))
-    return float(np.nansum(sum_T)) / total_N if total_N > 0 else float("nan")
+def mu_eff(sum_T, sum_N, weights=None) -> float:
+    """Force-weighted effective friction Σ|T| / ΣN (Eq. 7); NaN when ΣN = 0. `weights` (the
+    steps of each row, see row_steps) turn interval means into sums over the time steps."""
+    w = np.ones(np.shape(sum_N)) if weights is None else np.asarray(weights, dtype=float)
+    total_N = float(np.nansum(w * np.asarray(sum_N, dtype=float)))
+    if not total_N > 0:
+        return float("nan")
+    return float(np.nansum(w * np.asarray(sum_T, dtype=float))) / total_N
+
+
+def row_steps(run: RunData) -> np.ndarray:
+    """Number of time steps each series row averages over: 0 for the row at t = 0, then
+    round(Δt / dt) (the same for every row but possibly the last, partial one)."""
+    time = np.asarray(run.series["time"], dtype=float)
+    steps = np.zeros(time.shape)
+    steps[1:] = np.rint(np.diff(time) / float(run.attrs["run.dt_resolved"]))
+    return steps
 
 
 def run_mu_eff(run: RunData) -> float:
-    """Mean effective friction of a run, Σ_t Σ|T| / Σ_t ΣN, from the series (equal intervals;
-    the row at t = 0 holds no contact)."""
-    return mu_eff(run.series["probe_sum_T"], run.series["probe_sum_N"])
+    """Mean effective friction of a run, Σ_t Σ|T| / Σ_t ΣN (SPEC Eq. 7), from the series: the
+    interval means weighted by the steps of their rows (the engine's mu_eff_mean)."""
+    return mu_eff(run.series["probe_sum_T"], run.series["probe_sum_N"], row_steps(run))
+
+
+# The vector sum of the tangential forces (docs/output-format.md): its vane-frame components.
+NET_FRICTION_KEYS = ("probe_sum_Tx", "probe_sum_Tz")
+
+
+class MissingSeries(KeyError):
+    """A run file lacks a series dataset that a measurement needs."""
+
+    def __str__(self):
+        return str(self.args[0])
+
+
+def has_net_friction(run: RunData) -> bool:
+    """True when the run file holds the vector sum of T (engines from 12 December on)."""
+    return all(k in run.series for k in NET_FRICTION_KEYS)
+
+
+def _require_net_friction(run: RunData) -> None:
+    if not has_net_friction(run):
+        raise MissingSeries(
+            f"{run.path}: no /series/probe_sum_Tx and probe_sum_Tz (the vector sum of the "
+            "tangential forces): the run was made by an engine older than that output; "
+            "`make figures` (or `make <figure>`) remakes it")
+
+
+def net_friction(sum_Tx, sum_Tz, sum_N, weights=None) -> float:
+    """Net friction |ΣT⃗| / ΣN: the magnitude of the vector sum of the tangential forces over
+    the rows (interval means of the per-step sums, weighted by `weights`) over the sum of the
+    normal forces; NaN when ΣN = 0. At most Σ|T| / ΣN, equal when every T points the same way."""
+    w = np.ones(np.shape(sum_N)) if weights is None else np.asarray(weights, dtype=float)
+    total_N = float(np.nansum(w * np.asarray(sum_N, dtype=float)))
+    if not total_N > 0:
+        return float("nan")
+    tx = float(np.nansum(w * np.asarray(sum_Tx, dtype=float)))
+    tz = float(np.nansum(w * np.asarray(sum_Tz, dtype=float)))
+    return float(np.hypot(tx, tz)) / total_N
+
+
+def run_net_friction(run: RunData) -> float:
+    """Net friction of a run, |Σ_t ΣT⃗| / Σ_t ΣN over the probe's bead-vane contacts, weighted
+    like run_mu_eff. Raises MissingSeries for a run file without the vector sum."""
+    _require_net_friction(run)
+    s = run.series
+    return net_friction(s["probe_sum_Tx"], s["probe_sum_Tz"], s["probe_sum_N"], row_steps(run))
+
+
+def _blocks(values, block: int, weights=None):
+    """Sums of `values` (× weights) over consecutive blocks of `block` rows (the tail dropped)."""
+    n = len(values) // block * block
+    v = np.nan_to_num(np.asarray(values, dtype=float)[:n])
+    if weights is not None:
+        v = v * np.asarray(weights, dtype=float)[:n]
+    return v.reshape(-1, block).sum(axis=1)
+
+
+def _populated(contacts, block: int, min_share: float):
+    n = len(contacts) // block * block
+    mean = np.asarray(contacts, dtype=float)[:n].reshape(-1, block).mean(axis=1)
+    return mean >= max(min_share * np.nanmax(mean), 1e-12) if n else mean > 0
+
+
+def _ratio(num, den):
+    with np.errstate(invalid="ignore", divide="ignore"):
+        return np.where(den > 0, num / np.where(den > 0, den, 1), np.nan)
 
 
 def mu_eff_series(run: RunData, block: int = 10, min_share: float = 0.25):
-    """μeff(t) in blocks of `block` series rows (ΣT/ΣN over the block), and a mask of the blocks
-    where the probe is populated (mean contact count >= min_share × its peak)."""
+    """μeff(t) in blocks of `block` series rows (Σ|T|/ΣN over the block, rows weighted by their
+    steps), and a mask of the blocks where the probe is populated (mean contact count >=
+    min_share × its peak)."""
     s = run.series
+    w = row_steps(run)
     n = len(s["time"]) // block * block
-    shape = (-1, block)
-    T = s["probe_sum_T"][:n].reshape(shape).sum(axis=1)
-    N = s["probe_sum_N"][:n].reshape(shape).sum(axis=1)
-    contacts = s["probe_contacts"][:n].reshape(shape).mean(axis=1)
-    time = s["time"][:n].reshape(shape).mean(axis=1)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        mu = np.where(N > 0, T / np.where(N > 0, N, 1), np.nan)
-    populated = contacts >= max(min_share * np.nanmax(contacts), 1e-12) if n else contacts > 0
-    return time, mu, populated
+    time = s["time"][:n].reshape(-1, block).mean(axis=1)
+    mu = _ratio(_blocks(s["probe_sum_T"], block, w), _blocks(s["probe_sum_N"], block, w))
+    return time, mu, _populated(s["probe_contacts"], block, min_share)
+
+
+def net_friction_series(run: RunData, block: int = 10, min_share: float = 0.25):
+    """Net friction |ΣT⃗|/ΣN(t) in the blocks of mu_eff_series (the vector sum over the block's
+    rows), with the same populated mask. Raises MissingSeries without the vector sum."""
+    _require_net_friction(run)
+    s = run.series
+    w = row_steps(run)
+    n = len(s["time"]) // block * block
+    time = s["time"][:n].reshape(-1, block).mean(axis=1)
+    T = np.hypot(_blocks(s["probe_sum_Tx"], block, w), _blocks(s["probe_sum_Tz"], block, w))
+    net = _ratio(T, _blocks(s["probe_sum_N"], block, w))
+    return time, net, _populated(s["probe_contacts"], block, min_share)
 
 
 FAST_WINDOW = 5   # blocks of the moving mean that the fast fluctuations are measured from

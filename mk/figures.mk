@@ -6,6 +6,8 @@
 #   make fig08            one figure, and only the runs it needs
 #   make -j2 figures      runs in parallel
 #   make RUNNER="srun -n1 -c1" -j64 figures    every engine call prefixed by RUNNER
+#   make readme-images    docs/img/fig05.png, fig08.png, fig12.png (700 px wide, committed), and
+#                         docs/img/spreader.png if figures/out/spreader.png exists (make spreader)
 #
 # Each run is a file target build/runs/<experiment>/<id>.h5 that depends on its experiment
 # file, experiments/paper.toml and the engine, so touching one experiment reruns its runs only.
@@ -56,3 +58,14 @@ $(FIGURE_OUT)/REPORT.md: figures/report.py figures/claims.py figures/readings.py
 
 clean-figures:
 	rm -rf $(FIGURE_OUT)
+
+# Small copies for the README (docs/img is in git, figures/out is not; docs/figures.md).
+README_FIGURES := fig05 fig08 fig12
+.PHONY: readme-images
+readme-images: $(README_FIGURES:%=docs/img/%.png)
+	@if [ -f $(FIGURE_OUT)/spreader.png ]; then \
+	  $(PY) figures/readme_images.py $(FIGURE_OUT)/spreader.png docs/img/spreader.png; \
+	else echo "readme-images: no $(FIGURE_OUT)/spreader.png, docs/img/spreader.png left as is (make spreader draws it)"; fi
+
+$(README_FIGURES:%=docs/img/%.png): docs/img/%.png: $(FIGURE_OUT)/%.png figures/readme_images.py
+	$(PY) figures/readme_images.py $< $@

@@ -1,6 +1,7 @@
 """Synthetic run files in the layout of docs/output-format.md, for testing the figure scripts
 without the engine. The numbers follow simple made-up laws (they are not physics): μeff = min(μ,
-0.3) with rotations free, = μ blocked; beads move out as x0 e^{λΩt} with a shear in y."""
+0.3) with rotations free, = μ blocked, and the vector sum of T points (−0.98, −0.1) × Σ|T| (so
+|ΣT|/ΣN = 0.985 μeff); beads move out as x0 e^{λΩt} with a shear in y."""
 from __future__ import annotations
 
 import math
@@ -23,8 +24,13 @@ DEFAULTS = {
 }
 
 
-def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, seed: int = 0):
-    """Write a synthetic run file at `path` with parameters DEFAULTS updated by `overrides`."""
+NET_DIRECTION = (-0.98, -0.1)   # vane-frame (x, z) of ΣT⃗ / Σ|T| in the synthetic runs
+
+
+def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, seed: int = 0,
+              net_friction: bool = True):
+    """Write a synthetic run file at `path` with parameters DEFAULTS updated by `overrides`;
+    without net_friction, as an engine older than probe_sum_Tx/Tz wrote it."""
     p = dict(DEFAULTS)
     p.update(overrides)
     rng = np.random.default_rng(seed + int(p["particles.seed"]))
@@ -55,7 +61,9 @@ def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, s
     pp_sliding = pp_contacts * (0.6 * rs + 0.05 * np.arange(B) / B)
     series = {
         "time": time, "theta": omega * time,
-        "probe_sum_T": sum_T, "probe_sum_N": sum_N, "probe_contacts": 10 * passage,
+        "probe_sum_T": sum_T, "probe_sum_N": sum_N,
+        "probe_sum_Tx": NET_DIRECTION[0] * sum_T, "probe_sum_Tz": NET_DIRECTION[1] * sum_T,
+        "probe_contacts": 10 * passage,
         "probe_sliding_ratio": np.full(S, rs),
         "E_trans": 0.4 * w_vane, "E_rot": e_rot, "E_elastic": 1e-4 * w_vane,
         "E_friction": e_fric, "E_damping": 0.05 * w_vane, "W_vane": w_vane,
@@ -63,6 +71,8 @@ def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, s
         "beads_on_vane": np.full(S, beads), "beads_left": np.zeros(S, dtype=np.int64),
         "pp_contacts": pp_contacts, "pp_sliding": pp_sliding,
     }
+    if not net_friction:
+        del series["probe_sum_Tx"], series["probe_sum_Tz"]
 
     with h5py.File(path, "w") as f:
         for key, value in p.items():

@@ -139,3 +139,83 @@ def test_sliding_share_per_bin(tmp_path):
     share = vd.sliding_share_per_bin(vd.RunData(path))
     np.testing.assert_allclose(share[:2], [5 / 10, 4 / 8])
     assert np.isnan(share[2])
+
+
+# ------------------------------------------------ net friction |ΣT⃗|/ΣN against SPEC's Σ|T|/ΣN
+
+def write_probe_series(path, steps, rows_at, dt=1e-3, net=True):
+    """A run file holding only what the friction measures read: per-step lists of bead-vane
+    contacts (Tx, Tz, N) turned into series rows as the engine does (interval means over the
+    steps since the previous row, the row at t = 0 all zero)."""
+    import h5py
+    columns = {k: [0.0] for k in ("probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz",
+                                  "probe_contacts")}
+    time, last = [0.0], 0
+    for row_end in rows_at:
+        interval = steps[last:row_end]
+        sums = np.array([[sum(np.hypot(tx, tz) for tx, tz, _ in c), sum(n for _, _, n in c),
+                          sum(tx for tx, _, _ in c), sum(tz for _, tz, _ in c), len(c)]
+                         for c in interval])
+        for key, value in zip(columns, sums.mean(axis=0)):
+            columns[key].append(float(value))
+        time.append(row_end * dt)
+        last = row_end
+    with h5py.File(path, "w") as f:
+        f.attrs["run.dt_resolved"] = dt
+        g = f.create_group("series")
+        g["time"] = np.array(time)
+        for key, values in columns.items():
+            if net or key not in vd.NET_FRICTION_KEYS:
+                g[key] = np.array(values)
+    return vd.RunData(path)
+
+
+# Five time steps of hand-made contacts (Tx, Tz, N), vane frame, in N; opposite directions.
+STEPS = [
+    [(+0.3, 0.0, 1.0), (-0.1, 0.0, 1.0)],
+    [(+0.3, 0.0, 1.0), (0.0, +0.2, 2.0)],
+    [(-0.2, 0.0, 1.0)],
+    [(+0.1, -0.1, 1.0), (+0.1, +0.1, 1.0)],
+    [(-0.3, 0.0, 2.0)],
+]
+
+
+def test_net_friction_of_opposite_forces_is_below_the_sum_of_magnitudes(tmp_path):
+    # Rows after steps 3 and 5: 3 then 2 steps, so the rows must be weighted by their steps.
+    data = write_probe_series(tmp_path / "r.h5", STEPS, rows_at=[3, 5])
+    np.testing.assert_array_equal(vd.row_steps(data), [0, 3, 2])
+    sum_N = 1 + 1 + 1 + 2 + 1 + 1 + 1 + 2                                  # 10 N
+    sum_abs_T = 0.3 + 0.1 + 0.3 + 0.2 + 0.2 + 2 * math.sqrt(0.1**2 + 0.1**2) + 0.3
+    net_T = math.hypot(0.3 - 0.1 + 0.3 + 0.0 - 0.2 + 0.1 + 0.1 - 0.3,      # Σ Tx = 0.2
+                       0.2 - 0.1 + 0.1)                                      # Σ Tz = 0.2
+    spec, net = sum_abs_T / sum_N, net_T / sum_N                  # 0.16828…, 0.028284…
+    assert vd.run_mu_eff(data) == pytest.approx(spec, rel=1e-12)
+    assert vd.run_net_friction(data) == pytest.approx(net, rel=1e-12)
+    assert vd.run_net_friction(data) < vd.run_mu_eff(data)
+    assert net == pytest.approx(math.sqrt(0.08) / 10) and spec == pytest.approx(
+        (1.4 + math.sqrt(0.08)) / 10)
+    # one block over the three rows (t = 0 and the two intervals) gives the same ratios
+    _, mu_t, _ = vd.mu_eff_series(data, block=3)
+    _, net_t, _ = vd.net_friction_series(data, block=3)
+    assert mu_t[0] == pytest.approx(spec) and net_t[0] == pytest.approx(net)
+    # the unweighted sum of the interval means would not be the run's ratio
+    s = data.series
+    assert vd.net_friction(s["probe_sum_Tx"], s["probe_sum_Tz"], s["probe_sum_N"]) \
+        != pytest.approx(net)
+
+
+def test_net_friction_equals_mu_eff_when_forces_are_aligned(tmp_path):
+    aligned = [[(-0.2, 0.0, 1.0), (-0.6, 0.0, 2.0)], [(-0.1, 0.0, 0.5)]]
+    data = write_probe_series(tmp_path / "r.h5", aligned, rows_at=[1, 2])
+    assert vd.run_net_friction(data) == pytest.approx(vd.run_mu_eff(data))
+    assert vd.run_mu_eff(data) == pytest.approx(0.9 / 3.5)
+
+
+def test_net_friction_of_an_old_run_file_says_what_is_missing(tmp_path):
+    data = write_probe_series(tmp_path / "old.h5", STEPS, rows_at=[3, 5], net=False)
+    assert not vd.has_net_friction(data)
+    assert vd.run_mu_eff(data) > 0
+    with pytest.raises(vd.MissingSeries, match="probe_sum_Tx.*older than"):
+        vd.run_net_friction(data)
+    with pytest.raises(vd.MissingSeries, match="old.h5"):
+        vd.net_friction_series(data)

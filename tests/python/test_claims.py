@@ -81,12 +81,33 @@ def free(runs_):
 
 @pytest.mark.xfail(strict=True, reason=(
     "C1 not reproduced: the knee is there (slope 0.98 up to μ* ≈ 0.28 on the full sweep, 3 "
-    "packings) but μeff does not saturate: slope 0.3-0.37 above μ*, μeff ≈ 0.32 at μ = 0.4 and "
-    "0.43-0.46 at μ = 0.8. Rolling beads at the wall are braked by the counter-rotating second layer, and "
-    "a stuck contact carries that braking up to μN (see figures/out/REPORT.md)."))
+    "packings) but μeff = Σ|T|/ΣN does not saturate: slope 0.3-0.37 above μ*, μeff ≈ 0.32 at "
+    "μ = 0.4 and 0.43-0.46 at μ = 0.8. The net friction |ΣT|/ΣN does saturate (0.27 at μ = 0.4, "
+    "0.30 at 0.8; test_net_friction_saturates): the tangential springs of the stuck contacts of "
+    "rolling beads ring, so the magnitudes add while the net force saturates (see "
+    "figures/out/REPORT.md)."))
 def test_c1_friction_follows_mu_then_saturates(runs):
     v = claims.check_c1(runs["fig08"])
     assert v.holds, explain(v)
+
+
+def test_net_friction_saturates(runs):
+    """C1 read on the net force, not SPEC's Eq. 7 (C1 above stays its strict xfail): the net
+    friction |Σ_t ΣT⃗| / Σ_t ΣN of the free-rotation runs, fitted like C1 (continuous two-segment
+    line over the reduced fig. 8 sweep, μ = 0.1, 0.2, 0.4, 0.8 × 2 packings), saturates."""
+    lacking = [run.name for run, data in runs["fig08"] if not vd.has_net_friction(data)]
+    assert not lacking, f"run files without probe_sum_Tx/Tz (older engine): {lacking}"
+    v = claims.check_net_saturation(runs["fig08"])
+    n = v.numbers
+    # "a saturation of the effective friction coefficient" (§4): above μ* the slope is at most
+    # 0.3 of the slope below (measured here: about 0.06).
+    assert n["slope above μ*"] <= 0.3 * n["slope below μ*"], explain(v)
+    # "towards a value here around 0.3" (§4): the fitted level at the knee in [0.25, 0.35]
+    # (measured here: about 0.265; 0.30 at μ = 0.8).
+    assert 0.25 <= n["net friction at the knee"] <= 0.35, explain(v)
+    # "around μ* ≈ 0.25" (§4): the knee within 0.25 ± 0.1, as for C1 (measured: about 0.27).
+    assert abs(n["μ*"] - 0.25) <= 0.1, explain(v)
+    assert v.holds, explain(v)   # the same statements, as figures/claims.py writes them
 
 
 def test_c2_blocked_rotations_follow_mu(runs):
@@ -101,7 +122,8 @@ def test_c3_fluctuations_grow_above_mu_02(runs):
 
 @pytest.mark.xfail(strict=True, reason=(
     "C4 in part: Rs falls with μ (0.88 at μ = 0.05 to 0.02-0.03 at μ = 0.8), but μeff at Rs → 0 "
-    "is 0.43-0.46, not 0.33: μeff keeps growing with μ (same reading as C1)."))
+    "is 0.43-0.46, not 0.33: μeff = Σ|T|/ΣN keeps growing with μ (same reading as C1; the net "
+    "friction |ΣT|/ΣN there is 0.30)."))
 def test_c4_sliding_ratio_falls_and_friction_saturates(runs):
     v = claims.check_c4(free(runs["fig08"]))
     assert v.holds, explain(v)
@@ -152,10 +174,13 @@ def test_c10_layer_changing_beads_spin_opposite(runs):
 
 
 def test_mu_eff_mean_attribute_matches_the_series(runs):
-    """The engine's mu_eff_mean (Σ_steps) and the series' interval means agree (equal steps per
-    row, so Σ_rows mean ΣT / Σ_rows mean ΣN is the same ratio up to the last partial row)."""
+    """The engine's mu_eff_mean (Σ_steps Σ|T| / Σ_steps ΣN) and the series' interval means
+    weighted by the steps of their rows (vd.row_steps, the last row partial) agree to round-off;
+    the net friction, from the same rows, is at most μeff."""
     for run, data in runs["fig08"]:
-        assert vd.run_mu_eff(data) == pytest.approx(data["mu_eff_mean"], rel=2e-3), run.name
+        assert vd.run_mu_eff(data) == pytest.approx(data["mu_eff_mean"], rel=1e-9), run.name
+        if vd.has_net_friction(data):
+            assert vd.run_net_friction(data) <= vd.run_mu_eff(data) * (1 + 1e-12), run.name
 
 
 def test_sliding_ratio_from_snapshots_matches_the_engine(runs):
