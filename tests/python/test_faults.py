@@ -365,8 +365,12 @@ def test_disk_already_full(tmp_path, small_disk):
 
 # ---- determinism ---------------------------------------------------------------------------
 
+TIMING_ATTRIBUTES = {"wall_time", "cpu_time"}
+
+
 def _contents(path: Path):
-    """Every dataset (dtype, shape, bytes) and every attribute but wall_time, by name."""
+    """Every dataset (dtype, shape, bytes) and every attribute but the timings (wall_time and
+    cpu_time, which measure the machine, not the run), by name."""
     items = {}
     with h5py.File(path, "r") as f:
         def visit(name, obj):
@@ -376,7 +380,7 @@ def _contents(path: Path):
             for key, value in obj.attrs.items():
                 items[f"/{name}@{key}"] = repr(value)
         for key, value in f.attrs.items():
-            if key != "wall_time":
+            if key not in TIMING_ATTRIBUTES:
                 items["@" + key] = value.tobytes() if isinstance(value, np.ndarray) else repr(value)
         f.visititems(visit)
     return items
