@@ -2,19 +2,10 @@
 rotations free and blocked; in joules and as a share of the vane's work W."""
 import numpy as np
 
+import claims
 import style
 import vanedem_data as vd
 from style import plt
-
-X_IN_R = 166.0
-
-
-def energy_at_166R(data):
-    x = X_IN_R * data.radius
-    ef = vd.value_at_mean_x(data, "E_friction", x)
-    er = vd.value_at_mean_x(data, "E_rot", x)
-    w = vd.value_at_mean_x(data, "W_vane", x)
-    return ef + er, (ef + er) / w
 
 
 def main():
@@ -28,7 +19,7 @@ def main():
                              and r.value("run.rotations") is free],
                             key=lambda rd: rd[0].value("contact.mu_wall"))
             mu = [r.value("contact.mu_wall") for r, _ in chosen]
-            joules, share = np.array([energy_at_166R(d) for _, d in chosen]).T
+            joules, share = np.array([claims.energy_166R(d)[:2] for _, d in chosen]).T
             label = f"Ω = {rpm:g} rpm, rotations {'free' if free else 'blocked'}"
             ax_j.plot(mu, joules, color=colours[rpm], label=label, **look)
             ax_w.plot(mu, 100 * share, color=colours[rpm], label=label, **look)
