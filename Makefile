@@ -33,10 +33,11 @@ deps: $(DEPS_STAMP)
 $(BUILD)/CMakeCache.txt: CMakeLists.txt tests/cpp/CMakeLists.txt | $(DEPS_STAMP)
 	cmake -S . -B $(BUILD) $(CMAKE_FLAGS) > $(BUILD)/cmake.log || { cat $(BUILD)/cmake.log; exit 1; }
 
-# cmake decides what to rebuild (under make -jN it shares make's job slots, else it uses every core); the binary's time stamp changes only when it is relinked, so runs
+# cmake decides what to rebuild (under make -jN it shares make's job slots, hence the '+', else
+# it uses every core); the binary's time stamp changes only when it is relinked, so runs
 # that depend on it are redone only when the engine changed.
 $(BUILD)/bin/vanedem: $(BUILD)/CMakeCache.txt FORCE
-	@set -o pipefail; cmake --build $(BUILD) $(if $(findstring -j,$(MAKEFLAGS)),,-j $(JOBS)) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^g?make\[" || true; }
+	+@set -o pipefail; cmake --build $(BUILD) $(if $(findstring -j,$(MAKEFLAGS)),,-j $(JOBS)) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^g?make\[" || true; }
 	@test -x $@
 
 ifneq ($(BUILD),build)
