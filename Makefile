@@ -20,7 +20,7 @@ endif
 VANEDEM := build/bin/vanedem
 DEPS_STAMP := $(BUILD)/.deps-ok
 
-.PHONY: all engine check check-cpp check-python deps clean clean-runs FORCE
+.PHONY: all engine check check-cpp check-python deps clean clean-runs
 all: engine
 engine: $(VANEDEM)
 
@@ -31,13 +31,16 @@ $(DEPS_STAMP):
 deps: $(DEPS_STAMP)
 
 $(BUILD)/CMakeCache.txt: CMakeLists.txt tests/cpp/CMakeLists.txt | $(DEPS_STAMP)
-	cmake -S . -B $(BUILD) $(CMAKE_FLAGS) > $(BUILD)/cmake.log || { cat $(BUILD)/cmake.log; exit 1; }
+	cmake -S . -B $(BUILD) $(CMAKE_FLAGS) > $(BUILD)/cmake.log && touch $@ || { cat $(BUILD)/cmake.log; exit 1; }
 
-# cmake decides what to rebuild (under make -jN it shares make's job slots, hence the '+', else
-# it uses every core); the binary's time stamp changes only when it is relinked, so runs
-# that depend on it are redone only when the engine changed.
-$(BUILD)/bin/vanedem: $(BUILD)/CMakeCache.txt FORCE
-	+@set -o pipefail; cmake --build $(BUILD) $(if $(findstring -j,$(MAKEFLAGS)),,-j $(JOBS)) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^g?make\[" || true; }
+# The engine is rebuilt when one of its sources is newer than it, so that `make -n` tells the
+# truth and the runs that depend on it are redone only when the engine changed. (The '+' lets
+# cmake's build share make's job slots under make -jN; without -j it uses every core.)
+ENGINE_SOURCES := $(wildcard engine/*.cpp engine/*.hpp engine/*.in engine/*.cmake) CMakeLists.txt
+CMAKE_BUILD = +@set -o pipefail; cmake --build $(BUILD) $(if $(findstring -j,$(MAKEFLAGS)),,-j $(JOBS)) \
+	$(1) | { grep -v -E "^\[ *[0-9]+%\]|Built target|Consolidate compiler|^g?make\[" || true; }
+$(BUILD)/bin/vanedem: $(ENGINE_SOURCES) | $(BUILD)/CMakeCache.txt
+	$(call CMAKE_BUILD,--target vanedem)
 	@test -x $@
 
 ifneq ($(BUILD),build)
@@ -47,6 +50,7 @@ endif
 PY = $(shell tools/find-python)
 
 check-cpp: $(BUILD)/bin/vanedem
+	$(call CMAKE_BUILD)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 check-python: $(VANEDEM) | $(DEPS_STAMP)
@@ -70,7 +74,6 @@ clean:
 clean-runs:
 	rm -rf build/runs
 
-FORCE:
 
 -include mk/figures.mk
 -include mk/fuzz.mk
