@@ -8,19 +8,6 @@
 
 namespace vanedem {
 
-// v += h F / m and, when rotations are free, w += h torque / I.
-inline void kick(std::vector<Vec3>& velocity, std::vector<Vec3>& spin, const std::vector<Vec3>& force,
-                 const std::vector<Vec3>& torque, double h, double mass, double inertia, bool rotations) {
-  const double a = h / mass, c = h / inertia;
-  for (std::size_t k = 0; k < velocity.size(); ++k) velocity[k] += a * force[k];
-  if (rotations)
-    for (std::size_t k = 0; k < spin.size(); ++k) spin[k] += c * torque[k];
-}
-inline void kick(Beads& b, const std::vector<Vec3>& force, const std::vector<Vec3>& torque,
-                 double h, double mass, double inertia, bool rotations) {
-  kick(b.velocity, b.spin, force, torque, h, mass, inertia, rotations);
-}
-
 // The vectors of a vector<Vec3> as one flat array of 3 n doubles (Eigen's Vector3d is three
 // packed doubles), so that the loops below vectorise.
 inline double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v[0].data(); }
@@ -81,11 +68,6 @@ inline long kick_and_check(Beads& b, const std::vector<Vec3>& force, const std::
   for (std::size_t k = 0; k < b.size(); ++k)
     if (!std::isfinite(b.velocity[k].squaredNorm() + b.spin[k].squaredNorm())) return static_cast<long>(k);
   return 0;  // the sum overflowed without any bead being infinite: report bead 0's state
-}
-
-// x += dt v.
-inline void drift(Beads& b, double dt) {
-  for (std::size_t k = 0; k < b.size(); ++k) b.position[k] += dt * b.velocity[k];
 }
 
 }  // namespace vanedem

@@ -30,7 +30,7 @@ inline double sliding_ratio(double radial_velocity, double spin_z_relative, doub
 inline ProbeReading read_probe(const Simulation& sim) {
   const Params& p = sim.params();
   const double omega = sim.derived().omega;
-  const Vane::Frame frame = sim.vane().frame(sim.time());
+  const TurningFrame frame = sim.vane().frame(sim.time());
   ProbeReading r;
   for (std::size_t k = 0; k < sim.beads().size(); ++k) {
     const WallContact& c = sim.vane_contact(k, 0);

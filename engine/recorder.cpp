@@ -32,8 +32,8 @@ Recorder::Recorder(const Simulation& sim)
   exits_.angle.assign(n, nan);
   exits_.through_tip.assign(n, 0);
   snapshots_.initial_position = sim.beads().position;
-  const Vane::Frame f0 = sim.vane().frame(sim.time());
-  for (auto& x : snapshots_.initial_position) x = f0.to_vane(x);
+  const TurningFrame f0 = sim.vane().frame(sim.time());
+  for (auto& x : snapshots_.initial_position) x = f0.to_local(x);
 }
 
 void Recorder::observe(const Simulation& sim) {
@@ -101,7 +101,7 @@ void Recorder::write_row(const Simulation& sim) {
   auto& c = series_.columns;
   const double steps = static_cast<double>(interval_steps_);
   const KineticEnergy ke = kinetic_energy(sim);
-  const Vane::Frame frame = sim.vane().frame(sim.time());
+  const TurningFrame frame = sim.vane().frame(sim.time());
   double x_sum = 0.0;
   long long on_vane = 0;
   for (std::size_t k = 0; k < sim.beads().size(); ++k) {
@@ -142,12 +142,12 @@ void Recorder::write_row(const Simulation& sim) {
 }
 
 void Recorder::write_snapshot(const Simulation& sim) {
-  const Vane::Frame frame = sim.vane().frame(sim.time());
+  const TurningFrame frame = sim.vane().frame(sim.time());
   const Beads& b = sim.beads();
   snapshots_.time.push_back(sim.time());
   for (std::size_t k = 0; k < b.size(); ++k) {
-    const Vec3 q = frame.to_vane(b.position[k]);
-    const Vec3 v = frame.to_vane(b.velocity[k] - sim.vane().velocity_at(b.position[k]));
+    const Vec3 q = frame.to_local(b.position[k]);
+    const Vec3 v = frame.to_local(b.velocity[k] - sim.vane().velocity_at(b.position[k]));
     for (int a = 0; a < 3; ++a) {
       snapshots_.position.push_back(q[a]);
       snapshots_.velocity.push_back(v[a]);

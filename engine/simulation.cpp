@@ -82,7 +82,7 @@ void Simulation::compute_forces() {
 void Simulation::pair_forces() {
   neighbours_.update(beads_.position);
   const double R = p_.radius, contact2 = 4.0 * R * R;
-  const Vane::Frame frame = vane_.frame(time_);
+  const TurningFrame frame = vane_.frame(time_);
   const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
   const auto& x = beads_.position;
   const auto& v = predicted_velocity_;
@@ -177,7 +177,7 @@ void Simulation::vane_forces() {
         release(wc);
         continue;
       }
-      wall_contact(k, blade, blade.e2, q.y(), wall_law_, wc, tally_.vane_work, "a vane");
+      wall_contact(k, blade, blade.normal, q.y(), wall_law_, wc, tally_.vane_work, "a vane");
       wc.point = Vec3(q.x(), 0.0, q.z());
     }
   }
@@ -189,9 +189,7 @@ void Simulation::vane_forces() {
 }
 
 void Simulation::disc_forces() {
-  const Vane::Frame f = vane_.frame(time_);
-  const TurningFrame frame{f.radial, f.normal, Vec3(0, 0, 1)};
-  const Vec3 up(0, 0, 1);
+  const TurningFrame frame = vane_.frame(time_);
   for (std::size_t k = 0; k < beads_.size(); ++k) {
     WallContact& wc = disc_contact_[k];
     const Vec3& x = beads_.position[k];
@@ -199,7 +197,7 @@ void Simulation::disc_forces() {
       release(wc);
       continue;
     }
-    wall_contact(k, frame, up, x.z() - disc_.z, disc_law_, wc, tally_.disc_work, "the disc");
+    wall_contact(k, frame, frame.up, x.z() - disc_.z, disc_law_, wc, tally_.disc_work, "the disc");
     wc.point = frame.to_local(x);
   }
 }

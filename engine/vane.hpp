@@ -11,11 +11,12 @@
 
 namespace vanedem {
 
-// An orthonormal frame turning about +z: components along (e1, e2, e3).
+// An orthonormal frame turning about +z, a vane's: radial along it, normal to it on the side it
+// pushes, up in its plane (vertical unless the vane is pitched); components along those three.
 struct TurningFrame {
-  Vec3 e1, e2, e3;
-  Vec3 to_local(const Vec3& v) const { return {v.dot(e1), v.dot(e2), v.dot(e3)}; }
-  Vec3 to_lab(const Vec3& v) const { return v.x() * e1 + v.y() * e2 + v.z() * e3; }
+  Vec3 radial, normal, up;
+  Vec3 to_local(const Vec3& v) const { return {v.dot(radial), v.dot(normal), v.dot(up)}; }
+  Vec3 to_lab(const Vec3& v) const { return v.x() * radial + v.y() * normal + v.z() * up; }
 };
 
 struct Vane {
@@ -26,20 +27,14 @@ struct Vane {
   double pitch = 0.0;      // rad
   double cos_pitch = 1.0;  // cos(pitch), kept with it
 
-  // The output frame (vane 0, not pitched) at time t: radial, normal, vertical.
-  struct Frame {
-    Vec3 radial, normal;
-    double cos_t, sin_t;
-    Vec3 to_vane(const Vec3& v) const { return {v.dot(radial), v.dot(normal), v.z()}; }
-    Vec3 to_lab(const Vec3& v) const { return v.x() * radial + v.y() * normal + Vec3(0, 0, v.z()); }
-  };
-  Frame frame(double t) const {
+  // The output frame (the vane frame: vane 0, not pitched) at time t: radial, normal, vertical.
+  TurningFrame frame(double t) const {
     const double th = omega * t;
     const double c = std::cos(th), s = std::sin(th);
-    return {Vec3(c, s, 0.0), Vec3(-s, c, 0.0), c, s};
+    return {Vec3(c, s, 0.0), Vec3(-s, c, 0.0), Vec3(0.0, 0.0, 1.0)};
   }
 
-  // Vane k's own frame at time t: e1 radial, e2 its normal, e3 its in-plane up direction.
+  // Vane k's own frame at time t.
   TurningFrame blade(int k, double t) const {
     const double th = omega * t + 2.0 * M_PI * k / count;
     const double c = std::cos(th), s = std::sin(th), cp = std::cos(pitch), sp = std::sin(pitch);

@@ -39,7 +39,7 @@ Growth run_single_bead(double mu, bool rotations) {
   int contacts = 0;
   while (true) {
     sim.step();
-    const double x = sim.vane().frame(sim.time()).to_vane(sim.beads().position[0]).x();
+    const double x = sim.vane().frame(sim.time()).to_local(sim.beads().position[0]).x();
     if (x > 0.9) break;
     if (x > 0.4) {
       s.push_back(d.omega * sim.time());

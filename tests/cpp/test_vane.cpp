@@ -17,7 +17,7 @@ TEST(Vane, ContactPointVelocityIsOmegaCrossR) {
   }
   // A point on the vane at radius x moves at speed omega x along the vane's normal.
   const double t = 0.0123;
-  const Vane::Frame f = vane.frame(t);
+  const TurningFrame f = vane.frame(t);
   const Vec3 on_vane = 0.5 * f.radial;
   EXPECT_NEAR((vane.velocity_at(on_vane) - omega * 0.5 * f.normal).norm(), 0.0, 1e-13);
 }
@@ -26,12 +26,12 @@ TEST(Vane, FrameTurnsCounterClockwise) {
   const double omega = 10.0;
   const Vane vane{omega, 1.0, -1.0, 1.0};
   const double t = 0.1;  // theta = 1 rad
-  const Vane::Frame f = vane.frame(t);
+  const TurningFrame f = vane.frame(t);
   EXPECT_NEAR(f.radial.x(), std::cos(1.0), 1e-15);
   EXPECT_NEAR(f.radial.y(), std::sin(1.0), 1e-15);
   EXPECT_NEAR(f.radial.cross(f.normal).z(), 1.0, 1e-15);  // y' = z x x'
   const Vec3 v(0.3, -0.2, 0.7);
-  EXPECT_NEAR((f.to_lab(f.to_vane(v)) - v).norm(), 0.0, 1e-15);
+  EXPECT_NEAR((f.to_lab(f.to_local(v)) - v).norm(), 0.0, 1e-15);
 }
 
 TEST(Vane, OneSidedFiniteRectangle) {
