@@ -60,19 +60,16 @@ inline ContactForce contact_force(const ContactParams& p, const ContactState& c,
   const Vec3 trial = c.spring + ut * dt;
   const double trial_len = trial.norm();
   const double limit = p.mu * std::max(normal, 0.0);  // N, largest |T|
-  if (p.kt * trial_len <= limit) {
-    out.spring = trial;
-    out.sliding = false;
-    out.friction_loss = 0.0;
-  } else {
-    // Cut the spring back to the Coulomb limit. The loss is Eq. 10's T x (increment of sliding
-    // displacement) = mu N (|trial| - |cut|); when N <= 0 the spring is let go and the energy it
-    // held is lost with it.
-    const double cut_len = limit / p.kt;
-    out.spring = trial_len > 0.0 ? Vec3(trial * (cut_len / trial_len)) : Vec3::Zero();
-    out.sliding = true;
-    out.friction_loss = limit > 0.0 ? limit * (trial_len - cut_len) : 0.5 * p.kt * c.spring.squaredNorm();
-  }
+  // At the limit the spring is cut back to mu N / Kt. The loss is Eq. 10's T x (increment of
+  // sliding displacement) = mu N (|trial| - |cut|); when N <= 0 the spring is let go and the
+  // energy it held is lost with it. (Written with selects rather than branches: whether a contact
+  // slides is unpredictable, and a mispredicted branch waits for the square root.)
+  out.sliding = p.kt * trial_len > limit;
+  const double cut_len = limit / p.kt;
+  const double scale = out.sliding ? (trial_len > 0.0 ? cut_len / trial_len : 0.0) : 1.0;
+  out.spring = trial * scale;
+  const double slide_loss = limit > 0.0 ? limit * (trial_len - cut_len) : 0.5 * p.kt * c.spring.squaredNorm();
+  out.friction_loss = out.sliding ? slide_loss : 0.0;
   out.tangential = out.sliding ? limit : p.kt * trial_len;  // |T| = Kt |spring|
   out.force = normal * n - p.kt * out.spring;
   out.elastic_energy = 0.5 * p.kn * c.overlap * c.overlap + 0.5 * p.kt * out.spring.squaredNorm();

@@ -30,14 +30,42 @@ constexpr int kHalfShell[13][3] = {{1, 0, 0},  {1, 1, 0},  {0, 1, 0},   {-1, 1, 
 
 }  // namespace
 
-NeighbourList::NeighbourList(double radius, double skin)
-    : cutoff_(2.0 * radius + skin), half_skin2_(0.25 * skin * skin), cell_size_(2.0 * radius + skin) {}
+NeighbourList::NeighbourList(double radius, double skin, double omega)
+    : cutoff_(2.0 * radius + skin), skin_(skin), cell_size_(2.0 * radius + skin), omega_(omega) {}
 
-bool NeighbourList::update(const std::vector<Vec3>& positions) {
+// A pair left out of the list was farther apart than 2R + skin at the build, so it can touch
+// only once the two beads' displacements since then add up to more than the skin: the list is
+// rebuilt when the two largest displacements do. Distances are the same in every frame, so the
+// displacements may be measured in any frame, and the list is kept while they are small in
+// either of two: the lab frame (beads flying free) or the frame turning with the vanes at
+// omega about +z (beads carried by a vane, whose lab speed is mostly the vane's).
+bool NeighbourList::update(const std::vector<Vec3>& positions, double time) {
   bool rebuild = built_at_.size() != positions.size();
-  for (std::size_t k = 0; !rebuild && k < positions.size(); ++k)
-    rebuild = (positions[k] - built_at_[k]).squaredNorm() > half_skin2_;
-  if (rebuild) build(positions);
+  if (!rebuild) {
+    // the rotation about z from the build's time to now, undone: x' = Rz(-angle) x
+    const double angle = omega_ * (time - built_time_), c = std::cos(angle), s = std::sin(angle);
+    double lab1 = 0.0, lab2 = 0.0, turn1 = 0.0, turn2 = 0.0;  // m^2, the two largest of each
+    for (std::size_t k = 0; k < positions.size(); ++k) {
+      const Vec3& x = positions[k];
+      const Vec3& x0 = built_at_[k];
+      const double d2 = (x - x0).squaredNorm();
+      const double dx = c * x.x() + s * x.y() - x0.x(), dy = -s * x.x() + c * x.y() - x0.y(), dz = x.z() - x0.z();
+      const double t2 = dx * dx + dy * dy + dz * dz;
+      if (d2 > lab2) {
+        lab2 = std::min(d2, lab1);
+        lab1 = std::max(d2, lab1);
+      }
+      if (t2 > turn2) {
+        turn2 = std::min(t2, turn1);
+        turn1 = std::max(t2, turn1);
+      }
+    }
+    rebuild = std::sqrt(lab1) + std::sqrt(lab2) > skin_ && std::sqrt(turn1) + std::sqrt(turn2) > skin_;
+  }
+  if (rebuild) {
+    build(positions);
+    built_time_ = time;
+  }
   return rebuild;
 }
 

@@ -1,8 +1,8 @@
 #pragma once
-// Verlet list of bead pairs closer than 2R + skin, built from a hashed cell grid, rebuilt when a
-// bead has moved more than skin/2 since the last build, so that the cost of a step grows
-// linearly with the number of beads. Each pair carries its contact history (the tangential
-// spring) from one build to the next.
+// Verlet list of bead pairs closer than 2R + skin, built from a hashed cell grid, rebuilt when two
+// beads together may have closed the skin since the last build (see update), so that the cost of a
+// step grows linearly with the number of beads. Each pair carries its contact history (the
+// tangential spring) from one build to the next.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -20,9 +20,10 @@ struct BeadPair {
 
 class NeighbourList {
  public:
-  NeighbourList(double radius, double skin);
+  // omega: rad/s, the vanes' rate of turn about +z (see update).
+  NeighbourList(double radius, double skin, double omega = 0.0);
   // Rebuilds the list if needed; returns true if it did.
-  bool update(const std::vector<Vec3>& positions);
+  bool update(const std::vector<Vec3>& positions, double time);  // time: s
   std::vector<BeadPair>& pairs() { return pairs_; }
   const std::vector<BeadPair>& pairs() const { return pairs_; }
   long long builds() const { return builds_; }
@@ -30,7 +31,9 @@ class NeighbourList {
  private:
   void build(const std::vector<Vec3>& positions);
   std::size_t slot(std::uint64_t key) const;  // the table slot of a cell key (or the empty slot for it)
-  double cutoff_, half_skin2_, cell_size_;
+  double cutoff_, skin_, cell_size_;  // m
+  double omega_;  // rad/s
+  double built_time_ = 0.0;  // s, the time of the last build
   void consider(const std::vector<Vec3>& positions, int a, int b, double cut2);
   std::vector<BeadPair> pairs_;
   std::vector<BeadPair> history_;   // touching pairs at the last build, grouped by their bead i

@@ -24,7 +24,7 @@ Simulation::Simulation(const Params& params, Beads beads)
             std::cos(params.pitch_deg * M_PI / 180.0)},
       disc_{params.disc_enabled, params.disc_z, params.disc_radius},
       beads_(std::move(beads)),
-      neighbours_(params.radius, kSkinFraction * params.radius),
+      neighbours_(params.radius, kSkinFraction * params.radius, d_.omega),
       blow_up_overlap_(kBlowUpOverlap * params.radius) {
   const std::size_t n = beads_.size();
   force_.assign(n, Vec3::Zero());
@@ -80,7 +80,7 @@ void Simulation::compute_forces() {
 }
 
 void Simulation::pair_forces() {
-  neighbours_.update(beads_.position);
+  neighbours_.update(beads_.position, time_);
   const double R = p_.radius, contact2 = 4.0 * R * R;
   const TurningFrame frame = vane_.frame(time_);
   const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
@@ -167,21 +167,25 @@ void Simulation::release(WallContact& wc) {
 void Simulation::vane_forces() {
   const double R = p_.radius;
   const int count = vane_.count;
+  const std::size_t n = beads_.size();
   for (int v = 0; v < count; ++v) {
     const TurningFrame blade = vane_.blade(v, time_);
-    for (std::size_t k = 0; k < beads_.size(); ++k) {
+    for (std::size_t k = 0; k < n; ++k) {
       WallContact& wc = wall_[k * count + v];
-      if (left_[k]) continue;  // beyond the vanes for good: no contact, and none to release
-      const Vec3 q = blade.to_local(beads_.position[k]);
-      if (!vane_.touches(q, R)) {
+      const Vec3& x = beads_.position[k];
+      // The distance from the vane's plane first: most beads are not within R of it. (A bead that
+      // has left the vanes for good has no contact, and none to release.)
+      const double distance = x.dot(blade.normal);
+      const Vec3 q(x.dot(blade.radial), distance, x.dot(blade.up));
+      if (distance < 0.0 || distance >= R || left_[k] || !vane_.touches(q, R)) {
         release(wc);
         continue;
       }
-      wall_contact(k, blade, blade.normal, q.y(), wall_law_, wc, tally_.vane_work, "a vane");
+      wall_contact(k, blade, blade.normal, distance, wall_law_, wc, tally_.vane_work, "a vane");
       wc.point = Vec3(q.x(), 0.0, q.z());
     }
   }
-  for (std::size_t k = 0; k < beads_.size(); ++k)
+  for (std::size_t k = 0; k < n; ++k)
     if (!left_[k] && vane_.beyond(beads_.position[k])) {
       left_[k] = 1;
       for (int v = 0; v < count; ++v) release(wall_[k * count + v]);

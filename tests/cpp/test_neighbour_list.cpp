@@ -2,6 +2,7 @@
 // since the last build, as long as the list is updated.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <random>
 #include <set>
 
@@ -29,7 +30,7 @@ TEST(NeighbourList, HoldsEveryContactAsBeadsMove) {
   NeighbourList list(R, skin);
   int rebuilds = 0;
   for (int step = 0; step < 200; ++step) {
-    rebuilds += list.update(x) ? 1 : 0;
+    rebuilds += list.update(x, 0.0) ? 1 : 0;
     std::set<std::pair<int, int>> listed;
     for (const auto& p : list.pairs()) {
       ASSERT_LT(p.i, p.j);
@@ -47,12 +48,12 @@ TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
   const double R = 0.003;
   std::vector<Vec3> x = {Vec3(0, 0, 0), Vec3(1.9 * R, 0, 0), Vec3(10 * R, 0, 0)};
   NeighbourList list(R, 0.4 * R);
-  list.update(x);
+  list.update(x, 0.0);
   ASSERT_EQ(list.pairs().size(), 1u);
   list.pairs()[0].spring = Vec3(0, 1e-6, 0);
   list.pairs()[0].touching = true;
   x[2] = Vec3(2.5 * R, 0, 0);  // moves far: forces a rebuild that adds the pair (1, 2)
-  ASSERT_TRUE(list.update(x));
+  ASSERT_TRUE(list.update(x, 0.0));
   ASSERT_EQ(list.pairs().size(), 2u);
   for (const BeadPair& p : list.pairs()) {
     if (p.i == 0 && p.j == 1) {
@@ -65,4 +66,48 @@ TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
       EXPECT_EQ(p.spring, Vec3::Zero());
     }
   }
+}
+
+// The list may be kept while the beads' displacements are small in the frame turning with the
+// vanes: a cloud turning rigidly about z moves far in the lab but not at all in that frame, so the
+// first build serves for ever, and every contact is still listed as the beads jiggle in it.
+TEST(NeighbourList, KeepsTheListWhileBeadsTurnWithTheVanes) {
+  const double R = 0.003, skin = 0.4 * R, omega = 52.36;  // rad/s (500 rpm)
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> box(0.05, 0.15), jiggle(-1.0, 1.0);
+  std::vector<Vec3> body(800), x(800);
+  for (auto& p : body) p = Vec3(box(rng), 0.2 * box(rng), 0.2 * box(rng));
+  NeighbourList list(R, skin, omega);
+  const double dt = 2e-4;  // s: the tip at 0.15 m moves 1.6e-3 m = 0.5 R per step in the lab
+  int rebuilds = 0;
+  for (int step = 0; step < 300; ++step) {
+    const double t = step * dt, c = std::cos(omega * t), s = std::sin(omega * t);
+    for (std::size_t k = 0; k < x.size(); ++k) {
+      const Vec3 q = body[k] + 0.01 * R * Vec3(jiggle(rng), jiggle(rng), jiggle(rng));  // < skin/2 in all
+      x[k] = Vec3(c * q.x() - s * q.y(), s * q.x() + c * q.y(), q.z());
+    }
+    rebuilds += list.update(x, t) ? 1 : 0;
+    std::set<std::pair<int, int>> listed;
+    for (const auto& p : list.pairs()) listed.insert({p.i, p.j});
+    for (const auto& cpair : brute_force(x, 2 * R)) ASSERT_TRUE(listed.count(cpair)) << "step " << step;
+  }
+  EXPECT_EQ(rebuilds, 1);  // the lab-frame test alone would rebuild at every step
+}
+
+// A pair left out was at least 2R + skin apart, so the list lasts until the two largest
+// displacements add up to the skin: one bead moving alone at 0.03 R per step against a still
+// bed, skin 0.4 R, is rebuilt after 14 steps (14 x 0.03 > 0.4 > 13 x 0.03), not after 7.
+TEST(NeighbourList, RebuildsWhenTwoDisplacementsCloseTheSkin) {
+  const double R = 0.003, skin = 0.4 * R;
+  std::vector<Vec3> x;
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) x.push_back(Vec3(3 * R * a, 3 * R * b, 0));
+  x.push_back(Vec3(-20 * R, 0, 5 * R));  // the mover, heading into the bed along x
+  NeighbourList list(R, skin);
+  std::vector<int> builds_at;
+  for (int step = 0; step <= 60; ++step) {
+    if (list.update(x, 0.0)) builds_at.push_back(step);
+    x.back().x() += 0.03 * R;
+  }
+  EXPECT_EQ(builds_at, (std::vector<int>{0, 14, 28, 42, 56}));
 }
