@@ -1,5 +1,6 @@
 #include "packing.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <fstream>
@@ -88,6 +89,19 @@ class OverlapGrid {
   std::unordered_map<std::uint64_t, std::vector<int>> cells_;
 };
 
+// The Morton (Z-order) key of a point's cell of side `cell`: the bits of the three cell indices
+// (21 each, offset to be non-negative) interleaved, so that sorting by it keeps neighbours near
+// each other in memory.
+std::uint64_t morton_key(const Vec3& x, const Vec3& origin, double cell) {
+  std::uint64_t key = 0;
+  for (int a = 0; a < 3; ++a) {
+    const double f = std::floor((x[a] - origin[a]) / cell);
+    const auto c = static_cast<std::uint64_t>(f < 0.0 ? 0.0 : (f > 0x1fffff ? 0x1fffff : f));
+    for (int bit = 0; bit < 21; ++bit) key |= ((c >> bit) & 1u) << (3 * bit + a);
+  }
+  return key;
+}
+
 Beads with_zero_motion(std::vector<Vec3> positions) {
   Beads b;
   b.velocity.assign(positions.size(), Vec3::Zero());
@@ -166,6 +180,14 @@ Beads random_packing(const Params& p) {
     if (sweep == max_sweeps)
       throw too_many("still overlapping after " + std::to_string(max_sweeps) + " relaxation sweeps");
   }
+  // 3. The beads numbered in Z-order of cells of side 2R: the order of placement is random, and a
+  //    bead's neighbours would lie anywhere in memory (with 150 000 beads, far beyond the caches).
+  std::vector<std::pair<std::uint64_t, Vec3>> keyed;
+  keyed.reserve(x.size());
+  for (const Vec3& c : x) keyed.emplace_back(morton_key(c, lo, 2.0 * R), c);
+  std::stable_sort(keyed.begin(), keyed.end(),
+                   [](const auto& a, const auto& b) { return a.first < b.first; });
+  for (std::size_t k = 0; k < x.size(); ++k) x[k] = keyed[k].second;
   return with_zero_motion(std::move(x));
 }
 

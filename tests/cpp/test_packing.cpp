@@ -2,6 +2,9 @@
 // the same packing.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <vector>
+
 #include "packing.hpp"
 
 using namespace vanedem;
@@ -30,4 +33,17 @@ TEST(Packing, SeedDeterminesThePacking) {
   const Beads c = random_packing(p);
   EXPECT_EQ(a.position, b.position);
   EXPECT_NE(a.position, c.position);
+}
+
+// The beads are numbered along a space-filling (Z-order) curve, so that beads near in space are
+// near in memory: the median distance between consecutively numbered beads is a few radii, where
+// the order of random placement would give a typical distance between two random points of the
+// box (about 15 R in the paper's 33 R x 23 R x 26 R).
+TEST(Packing, BeadsNumberedNearTheirNeighbours) {
+  const Params p;
+  const Beads b = random_packing(p);
+  std::vector<double> step;
+  for (std::size_t k = 1; k < b.size(); ++k) step.push_back((b.position[k] - b.position[k - 1]).norm());
+  std::nth_element(step.begin(), step.begin() + step.size() / 2, step.end());
+  EXPECT_LT(step[step.size() / 2], 4.0 * p.radius);
 }
