@@ -12,7 +12,7 @@ set(CMAKE_CXX_FLAGS_RELEASE "-O3 -DNDEBUG")
 set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
 
 option(VANEDEM_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
-option(VANEDEM_OPENMP "Thread the force loop with OpenMP" OFF)
+option(VANEDEM_OPENMP "Build with OpenMP, for vanedem run --threads N (a run uses 1 thread unless asked)" ON)
 if(VANEDEM_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
@@ -49,6 +49,8 @@ if(VANEDEM_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(vanedem_core PUBLIC OpenMP::OpenMP_CXX)
   target_compile_definitions(vanedem_core PUBLIC VANEDEM_OPENMP=1)
+else()
+  target_compile_options(vanedem_core PUBLIC -Wno-unknown-pragmas)  # the force loop's, unused
 endif()
 
 add_dependencies(vanedem_core vanedem_version)

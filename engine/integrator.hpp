@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "beads.hpp"
+#include "threads.hpp"
 
 namespace vanedem {
 
@@ -14,56 +15,74 @@ inline double* flat(std::vector<Vec3>& v) { return v.empty() ? nullptr : v[0].da
 inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullptr : v[0].data(); }
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
-// The first half of a step, in one pass: v += h F/m, w += h torque/I (when rotations are free),
-// x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m.
-inline void kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& predicted_spin,
-                               const std::vector<Vec3>& force, const std::vector<Vec3>& torque, double h,
-                               double dt, double mass, double inertia, bool rotations) {
-  const double a = h / mass, c = h / inertia;
-  const std::size_t n = 3 * b.size();
-  double* v = flat(b.velocity);
-  double* x = flat(b.position);
-  double* pv = flat(predicted_velocity);
-  const double* f = flat(force);
-  for (std::size_t k = 0; k < n; ++k) {
+// The loops of the two half steps over elements [begin, end) of the flat arrays (distinct arrays:
+// __restrict lets them vectorise).
+inline void kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
+                                    const double* __restrict f, double a, double dt, long begin, long end) {
+  for (long k = begin; k < end; ++k) {
     const double dv = a * f[k];
     v[k] += dv;
     x[k] += dt * v[k];
     pv[k] = v[k] + dv;
   }
-  if (rotations) {
-    double* w = flat(b.spin);
-    double* pw = flat(predicted_spin);
-    const double* t = flat(torque);
-    for (std::size_t k = 0; k < n; ++k) {
-      const double dw = c * t[k];
-      w[k] += dw;
-      pw[k] = w[k] + dw;
-    }
+}
+inline void kick_predict_part(double* __restrict w, double* __restrict pw, const double* __restrict t, double c,
+                              long begin, long end) {
+  for (long k = begin; k < end; ++k) {
+    const double dw = c * t[k];
+    w[k] += dw;
+    pw[k] = w[k] + dw;
   }
+}
+inline double kick_part(double* __restrict v, const double* __restrict f, double a, long begin, long end) {
+  double sum = 0.0;  // of squares
+  for (long k = begin; k < end; ++k) {
+    v[k] += a * f[k];
+    sum += v[k] * v[k];
+  }
+  return sum;
+}
+
+// How the beads are shared among threads: thread t of a team takes the ranges t, t + team, ...
+// of beads [start[r], start[r+1]) (those of the force loop, so that each thread moves the beads
+// whose forces it computed, and their data stay in its cache). {0, n}: one range, one thread.
+struct BeadRanges {
+  const std::vector<int>& start;
+  int threads;
+  template <class Body>  // body(first, last): elements [3 first, 3 last) of the flat arrays
+  void run(Body&& body) const {
+    const int ranges = static_cast<int>(start.size()) - 1;
+    in_parallel(threads, [&](int t, int team) {
+      for (int r = t; r < ranges; r += team) body(3L * start[r], 3L * start[r + 1], t);
+    });
+  }
+};
+
+// The first half of a step, in one pass: v += h F/m, w += h torque/I (when rotations are free),
+// x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m.
+inline void kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& predicted_spin,
+                               const std::vector<Vec3>& force, const std::vector<Vec3>& torque, double h,
+                               double dt, double mass, double inertia, bool rotations, const BeadRanges& ranges) {
+  const double a = h / mass, c = h / inertia;
+  ranges.run([&](long begin, long end, int) {
+    kick_drift_predict_part(flat(b.velocity), flat(b.position), flat(predicted_velocity), flat(force), a, dt,
+                            begin, end);
+    if (rotations) kick_predict_part(flat(b.spin), flat(predicted_spin), flat(torque), c, begin, end);
+  });
 }
 
 // The second half: v += h F/m, w += h torque/I; returns the first bead whose velocity or spin is
 // not finite, or -1.
 inline long kick_and_check(Beads& b, const std::vector<Vec3>& force, const std::vector<Vec3>& torque,
-                           double h, double mass, double inertia, bool rotations) {
+                           double h, double mass, double inertia, bool rotations, const BeadRanges& ranges) {
   const double a = h / mass, c = h / inertia;
-  const std::size_t n = 3 * b.size();
-  double* v = flat(b.velocity);
-  const double* f = flat(force);
+  double sums[kMaxThreads] = {};  // of squares, per thread: not finite if any is not
+  ranges.run([&](long begin, long end, int thread) {
+    sums[thread] += kick_part(flat(b.velocity), flat(force), a, begin, end);
+    if (rotations) sums[thread] += kick_part(flat(b.spin), flat(torque), c, begin, end);
+  });
   double sum = 0.0;
-  for (std::size_t k = 0; k < n; ++k) {
-    v[k] += a * f[k];
-    sum += v[k] * v[k];
-  }
-  if (rotations) {
-    double* w = flat(b.spin);
-    const double* t = flat(torque);
-    for (std::size_t k = 0; k < n; ++k) {
-      w[k] += c * t[k];
-      sum += w[k] * w[k];
-    }
-  }
+  for (int k = 0; k < kMaxThreads; ++k) sum += sums[k];
   if (std::isfinite(sum)) return -1;
   for (std::size_t k = 0; k < b.size(); ++k)
     if (!std::isfinite(b.velocity[k].squaredNorm() + b.spin[k].squaredNorm())) return static_cast<long>(k);

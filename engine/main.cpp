@@ -52,11 +52,15 @@ int main(int argc, char** argv) {
   std::string experiment, output = "out.h5";
   std::vector<std::string> overrides;
   bool quiet = false;
+  int threads = 1;
   run->add_option("experiment", experiment, "experiment file (TOML)")->required();
   run->add_option("--set", overrides, "override a key: section.key=value (TOML value), repeatable")
       ->allow_extra_args(false);
   run->add_option("-o,--output", output, "output HDF5 file")->capture_default_str();
   run->add_flag("-q,--quiet", quiet, "no progress line");
+  run->add_option("--threads", threads,
+                  "threads of the force loop (for large runs; sweeps are faster run side by side)")
+      ->capture_default_str();
   run->footer(keys_help());
   CLI::App* show = app.add_subcommand("show", "print a run's parameters, provenance and summary (from its HDF5 file)");
   std::string run_file;
@@ -92,6 +96,7 @@ int main(int argc, char** argv) {
     vanedem::RunOptions options;
     options.output = output;
     options.progress = progress;
+    options.threads = threads;
     return vanedem::run_experiment(ex, options);
   } catch (const vanedem::InputError& e) {
     std::fprintf(stderr, "vanedem: %s\n", e.what());

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "threads.hpp"
+
 namespace vanedem {
 namespace {
 
@@ -30,8 +32,9 @@ constexpr int kHalfShell[13][3] = {{1, 0, 0},  {1, 1, 0},  {0, 1, 0},   {-1, 1, 
 
 }  // namespace
 
-NeighbourList::NeighbourList(double radius, double skin, double omega)
-    : cutoff_(2.0 * radius + skin), skin_(skin), cell_size_(2.0 * radius + skin), omega_(omega) {}
+NeighbourList::NeighbourList(double radius, double skin, double omega, int threads)
+    : cutoff_(2.0 * radius + skin), skin_(skin), cell_size_(2.0 * radius + skin), omega_(omega),
+      pair_start_(1, 0), found_(threads), count_(threads), threads_(threads) {}
 
 // A pair left out of the list was farther apart than 2R + skin at the build, so it can touch
 // only once the two beads' displacements since then add up to more than the skin: the list is
@@ -44,23 +47,41 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time) {
   if (!rebuild) {
     // the rotation about z from the build's time to now, undone: x' = Rz(-angle) x
     const double angle = omega_ * (time - built_time_), c = std::cos(angle), s = std::sin(angle);
-    double lab1 = 0.0, lab2 = 0.0, turn1 = 0.0, turn2 = 0.0;  // m^2, the two largest of each
-    for (std::size_t k = 0; k < positions.size(); ++k) {
-      const Vec3& x = positions[k];
-      const Vec3& x0 = built_at_[k];
-      const double d2 = (x - x0).squaredNorm();
-      const double dx = c * x.x() + s * x.y() - x0.x(), dy = -s * x.x() + c * x.y() - x0.y(), dz = x.z() - x0.z();
-      const double t2 = dx * dx + dy * dy + dz * dz;
-      if (d2 > lab2) {
-        lab2 = std::min(d2, lab1);
-        lab1 = std::max(d2, lab1);
+    const long n = static_cast<long>(positions.size());
+    double top[kMaxThreads][4] = {};  // m^2: per thread, the two largest in the lab, then turning
+    in_parallel(threads_, [&](int t, int team) {
+      double lab1 = 0.0, lab2 = 0.0, turn1 = 0.0, turn2 = 0.0;
+      const auto [begin, end] = share(n, t, team);
+      for (long k = begin; k < end; ++k) {
+        const Vec3& x = positions[k];
+        const Vec3& x0 = built_at_[k];
+        const double d2 = (x - x0).squaredNorm();
+        const double dx = c * x.x() + s * x.y() - x0.x(), dy = -s * x.x() + c * x.y() - x0.y(), dz = x.z() - x0.z();
+        const double t2 = dx * dx + dy * dy + dz * dz;
+        if (d2 > lab2) {
+          lab2 = std::min(d2, lab1);
+          lab1 = std::max(d2, lab1);
+        }
+        if (t2 > turn2) {
+          turn2 = std::min(t2, turn1);
+          turn1 = std::max(t2, turn1);
+        }
       }
-      if (t2 > turn2) {
-        turn2 = std::min(t2, turn1);
-        turn1 = std::max(t2, turn1);
-      }
-    }
-    rebuild = std::sqrt(lab1) + std::sqrt(lab2) > skin_ && std::sqrt(turn1) + std::sqrt(turn2) > skin_;
+      top[t][0] = lab1, top[t][1] = lab2, top[t][2] = turn1, top[t][3] = turn2;
+    });
+    auto two_largest = [&](int column) {  // the sum of the two largest displacements over threads
+      double first = 0.0, second = 0.0;
+      for (int t = 0; t < threads_; ++t)
+        for (int m = column; m < column + 2; ++m) {
+          const double d2 = top[t][m];
+          if (d2 > second) {
+            second = std::min(d2, first);
+            first = std::max(d2, first);
+          }
+        }
+      return std::sqrt(first) + std::sqrt(second);
+    };
+    rebuild = two_largest(0) > skin_ && two_largest(2) > skin_;
   }
   if (rebuild) {
     build(positions);
@@ -78,17 +99,21 @@ std::size_t NeighbourList::slot(std::uint64_t key) const {
 void NeighbourList::build(const std::vector<Vec3>& positions) {
   ++builds_;
   const int n = static_cast<int>(positions.size());
-  built_at_ = positions;
+  built_at_.resize(n);
   // 1. The cell of every bead. Beads beyond the grid's range (2^20 cells from the origin) share
   //    the edge cell: correct, only slower. (Clamped as doubles: the conversion of a huge one is
   //    undefined.)
   cell_.resize(n);
   const double inv = 1.0 / cell_size_;
-  for (int k = 0; k < n; ++k)
-    for (int a = 0; a < 3; ++a)
-      cell_[k][a] = static_cast<std::int64_t>(std::clamp(std::floor(positions[k][a] * inv),
-                                                         static_cast<double>(-kCellOffset + 1),
-                                                         static_cast<double>(kCellOffset - 2)));
+  in_parallel(threads_, [&](int t, int team) {
+    const auto [begin, end] = share(n, t, team);
+    std::copy(positions.begin() + begin, positions.begin() + end, built_at_.begin() + begin);
+    for (long k = begin; k < end; ++k)
+      for (int a = 0; a < 3; ++a)
+        cell_[k][a] = static_cast<std::int64_t>(std::clamp(std::floor(positions[k][a] * inv),
+                                                           static_cast<double>(-kCellOffset + 1),
+                                                           static_cast<double>(kCellOffset - 2)));
+  });
   // 2. Beads grouped by cell (a counting sort through an open-addressing table of cells).
   std::size_t size = 16;
   while (size < 2 * static_cast<std::size_t>(n) + 1) size <<= 1;
@@ -115,47 +140,93 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
     const std::size_t h = bead_slot_[k];
     members_[table_start_[h] + table_count_[h]++] = k;
   }
-  // 3. The contact history of the touching pairs of the old list, grouped by their bead i.
-  history_start_.assign(n + 1, 0);
-  for (const BeadPair& p : pairs_)
-    if (p.touching) ++history_start_[p.i + 1];
-  for (int k = 0; k < n; ++k) history_start_[k + 1] += history_start_[k];
-  history_.resize(history_start_[n]);
-  history_fill_.assign(history_start_.begin(), history_start_.end() - 1);
-  for (const BeadPair& p : pairs_)
-    if (p.touching) history_[history_fill_[p.i]++] = p;
+  // 3. The old list, ordered by bead i like the new one, is the contact history: kept aside.
+  history_.swap(pairs_);
+  history_start_.swap(pair_start_);
+  if (history_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
-  //    so that each pair is found once and the pairs of a neighbourhood lie together.
-  pairs_.clear();
+  //    so that each pair is found once (the cells shared out among the threads).
   const double cut2 = cutoff_ * cutoff_;
-  for (std::size_t h = 0; h < size; ++h) {
-    if (table_key_[h] == kEmpty) continue;
-    const int s0 = table_start_[h], e0 = s0 + table_count_[h];
-    for (int a = s0; a < e0; ++a)
-      for (int b = a + 1; b < e0; ++b) consider(positions, members_[a], members_[b], cut2);
-    const auto& c = cell_[members_[s0]];
-    for (const auto& d : kHalfShell) {
-      const std::size_t h2 = slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
-      if (table_key_[h2] == kEmpty) continue;
-      const int s1 = table_start_[h2], e1 = s1 + table_count_[h2];
+  const long slots = static_cast<long>(size);
+  for (auto& found : found_) found.clear();
+  in_parallel(threads_, [&](int t, int team) {
+    std::vector<BeadPair>& found = found_[t];
+    auto consider = [&](int a, int b) {
+      if ((positions[a] - positions[b]).squaredNorm() < cut2) found.push_back(BeadPair{std::min(a, b), std::max(a, b)});
+    };
+    const auto [begin, end] = share(slots, t, team);
+    for (long h = begin; h < end; ++h) {
+      if (table_key_[h] == kEmpty) continue;
+      const int s0 = table_start_[h], e0 = s0 + table_count_[h];
       for (int a = s0; a < e0; ++a)
-        for (int b = s1; b < e1; ++b) consider(positions, members_[a], members_[b], cut2);
-    }
-  }
-  // 5. Carry the history of the pairs that were touching.
-  if (history_.empty()) return;
-  for (BeadPair& p : pairs_) {
-    for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
-      if (history_[s].j == p.j) {
-        p.spring = history_[s].spring;
-        p.touching = true;
-        break;
+        for (int b = a + 1; b < e0; ++b) consider(members_[a], members_[b]);
+      const auto& c = cell_[members_[s0]];
+      for (const auto& d : kHalfShell) {
+        const std::size_t h2 = slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
+        if (table_key_[h2] == kEmpty) continue;
+        const int s1 = table_start_[h2], e1 = s1 + table_count_[h2];
+        for (int a = s0; a < e0; ++a)
+          for (int b = s1; b < e1; ++b) consider(members_[a], members_[b]);
       }
-  }
-}
-
-void NeighbourList::consider(const std::vector<Vec3>& positions, int a, int b, double cut2) {
-  if ((positions[a] - positions[b]).squaredNorm() < cut2) pairs_.push_back(BeadPair{std::min(a, b), std::max(a, b)});
+    }
+  });
+  // 5. The pairs ordered by their bead i (a counting sort, stable, in parallel): the force loop
+  //    shares the beads out among its threads by ranges of i. count_[t][i]: thread t's pairs of
+  //    bead i, then where the first of them goes.
+  const int team_size = threads_;
+  pair_start_.assign(n + 1, 0);
+  std::vector<long> range_total(team_size + 1, 0);
+  in_parallel(threads_, [&](int t, int team) {
+    for (int u = t; u < team_size; u += team) {
+      count_[u].assign(n, 0);
+      for (const BeadPair& p : found_[u]) ++count_[u][p.i];
+    }
+#pragma omp barrier
+    for (int u = t; u < team_size; u += team) {  // the pairs of each share of the beads
+      const auto [begin, end] = share(n, u, team_size);
+      long total = 0;
+      for (long i = begin; i < end; ++i)
+        for (int v = 0; v < team_size; ++v) total += count_[v][i];
+      range_total[u + 1] = total;
+    }
+#pragma omp barrier
+#pragma omp single
+    for (int u = 0; u < team_size; ++u) range_total[u + 1] += range_total[u];
+    for (int u = t; u < team_size; u += team) {
+      const auto [begin, end] = share(n, u, team_size);
+      int next = static_cast<int>(range_total[u]);
+      for (long i = begin; i < end; ++i) {
+        pair_start_[i] = next;
+        for (int v = 0; v < team_size; ++v) {
+          const int c = count_[v][i];
+          count_[v][i] = next;
+          next += c;
+        }
+      }
+    }
+#pragma omp single
+    {
+      pair_start_[n] = static_cast<int>(range_total[team_size]);
+      pairs_.resize(pair_start_[n]);
+    }
+    for (int u = t; u < team_size; u += team)
+      for (const BeadPair& p : found_[u]) pairs_[count_[u][p.i]++] = p;
+  });
+  // 6. Carry the history of the pairs that were touching.
+  if (history_.empty()) return;
+  const long pair_count = static_cast<long>(pairs_.size());
+  in_parallel(threads_, [&](int t, int team) {
+    const auto [begin, end] = share(pair_count, t, team);
+    for (long q = begin; q < end; ++q) {
+      BeadPair& p = pairs_[q];
+      for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
+        if (history_[s].j == p.j && history_[s].touching) {
+          p.spring = history_[s].spring;
+          p.touching = true;
+          break;
+        }
+    }
+  });
 }
 
 }  // namespace vanedem

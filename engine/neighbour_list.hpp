@@ -13,20 +13,22 @@
 namespace vanedem {
 
 struct BeadPair {
-  int i, j;              // i < j (the list holds each pair once, in no particular order)
+  int i, j;              // i < j (the list holds each pair once, ordered by i)
   Vec3 spring{0, 0, 0};  // m, accumulated tangential displacement, lab frame
   bool touching = false;
 };
 
 class NeighbourList {
  public:
-  // omega: rad/s, the vanes' rate of turn about +z (see update).
-  NeighbourList(double radius, double skin, double omega = 0.0);
+  // omega: rad/s, the vanes' rate of turn about +z (see update); threads: of the build.
+  NeighbourList(double radius, double skin, double omega = 0.0, int threads = 1);
   // Rebuilds the list if needed; returns true if it did.
   bool update(const std::vector<Vec3>& positions, double time);  // time: s
   std::vector<BeadPair>& pairs() { return pairs_; }
   const std::vector<BeadPair>& pairs() const { return pairs_; }
   long long builds() const { return builds_; }
+  // The pairs of bead i are pairs()[first_pair(i) .. first_pair(i + 1)).
+  int first_pair(int i) const { return pair_start_[i]; }
 
  private:
   void build(const std::vector<Vec3>& positions);
@@ -34,11 +36,13 @@ class NeighbourList {
   double cutoff_, skin_, cell_size_;  // m
   double omega_;  // rad/s
   double built_time_ = 0.0;  // s, the time of the last build
-  void consider(const std::vector<Vec3>& positions, int a, int b, double cut2);
   std::vector<BeadPair> pairs_;
-  std::vector<BeadPair> history_;   // touching pairs at the last build, grouped by their bead i
+  std::vector<int> pair_start_;     // pairs_[pair_start_[i] .. pair_start_[i+1]) have bead i first
+  std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build
+  std::vector<std::vector<int>> count_;       // [thread][bead], for the counting sort
+  int threads_;
+  std::vector<BeadPair> history_;   // the list before the last build, ordered by bead i
   std::vector<int> history_start_;  // history_[history_start_[i] .. history_start_[i+1])
-  std::vector<int> history_fill_;
   std::vector<Vec3> built_at_;
   // hashed cell grid
   std::vector<std::array<std::int64_t, 3>> cell_;

@@ -32,7 +32,7 @@ inline ProbeReading read_probe(const Simulation& sim) {
   const double omega = sim.derived().omega;
   const TurningFrame frame = sim.vane().frame(sim.time());
   ProbeReading r;
-  for (std::size_t k = 0; k < sim.beads().size(); ++k) {
+  for (const int k : sim.beads_on_vane0()) {
     const WallContact& c = sim.vane_contact(k, 0);
     if (!c.touching || std::fabs(c.point.x() - p.probe_x_center) > p.probe_half_width ||
         c.point.z() < p.probe_z_min || c.point.z() > p.probe_z_max)

@@ -72,6 +72,7 @@ void Recorder::record_exits(const Simulation& sim) {
   const auto& left = sim.left_vane();
   const Beads& b = sim.beads();
   const double L = sim.params().length;
+  if (sim.left_count() == beads_left_) return;  // none has left since the last look
   for (std::size_t k = 0; k < left.size(); ++k) {
     if (!left[k] || was_left_[k]) continue;
     was_left_[k] = 1;

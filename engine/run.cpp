@@ -82,6 +82,7 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   h5.attribute("neighbour_builds", sim.neighbours().builds());
   h5.attribute("wall_time", wall_time);
   h5.attribute("cpu_time", cpu_time);
+  h5.attribute("threads", static_cast<long long>(sim.threads()));
   h5.attribute("experiment_file", ex.path);
   h5.attribute("experiment_toml", ex.toml_text);
   std::string overrides;
@@ -150,7 +151,7 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
 
-  Simulation sim(p, std::move(beads));
+  Simulation sim(p, std::move(beads), options.threads);
   Recorder rec(sim);
   rec.observe(sim);
   const long long n_beads = static_cast<long long>(sim.beads().size());

@@ -9,6 +9,7 @@ namespace vanedem {
 struct RunOptions {
   std::string output = "out.h5";
   bool progress = false;  // a progress line on stderr
+  int threads = 1;        // of the force loop (OpenMP builds; see threads.hpp)
 };
 
 // Runs the experiment and writes the output under a temporary name, renamed when complete.

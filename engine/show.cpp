@@ -135,6 +135,7 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   line(out, "end_time", number_or_missing(h5, "end_time"), "s");
   line(out, "wall_time", number_or_missing(h5, "wall_time"), "s");
   if (h5.number("cpu_time")) line(out, "cpu_time", number_or_missing(h5, "cpu_time"), "s");
+  if (h5.number("threads")) line(out, "threads", number_or_missing(h5, "threads"));
   line(out, "neighbour_builds", number_or_missing(h5, "neighbour_builds"));
   line(out, "max_overlap", number_or_missing(h5, "max_overlap"), "m");
   line(out, "bead_steps_per_second",

@@ -1,10 +1,12 @@
 #include "simulation.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <sstream>
 
 #include "errors.hpp"
 #include "integrator.hpp"
+#include "threads.hpp"
 
 namespace vanedem {
 namespace {
@@ -16,7 +18,7 @@ constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (fastest of
 constexpr double kBlowUpOverlap = 0.25;
 }  // namespace
 
-Simulation::Simulation(const Params& params, Beads beads)
+Simulation::Simulation(const Params& params, Beads beads, int threads)
     : p_(params),
       d_(derive(params)),
       vane_{d_.omega, params.length, params.vane_z_min, params.vane_z_max,
@@ -24,8 +26,14 @@ Simulation::Simulation(const Params& params, Beads beads)
             std::cos(params.pitch_deg * M_PI / 180.0)},
       disc_{params.disc_enabled, params.disc_z, params.disc_radius},
       beads_(std::move(beads)),
-      neighbours_(params.radius, kSkinFraction * params.radius, d_.omega),
-      blow_up_overlap_(kBlowUpOverlap * params.radius) {
+      neighbours_(params.radius, kSkinFraction * params.radius, d_.omega, std::clamp(threads, 1, kMaxThreads)),
+      blow_up_overlap_(kBlowUpOverlap * params.radius),
+      threads_(std::clamp(threads, 1, kMaxThreads)),
+      parts_(threads_) {
+  if (threads < 1 || threads > kMaxThreads)
+    throw InputError("threads = " + std::to_string(threads) + ": this build runs 1 to " +
+                     std::to_string(kMaxThreads) + " threads" +
+                     (kMaxThreads == 1 ? " (it was built without OpenMP)" : ""));
   const std::size_t n = beads_.size();
   force_.assign(n, Vec3::Zero());
   torque_.assign(n, Vec3::Zero());
@@ -41,6 +49,10 @@ Simulation::Simulation(const Params& params, Beads beads)
   disc_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_disc, p_.clamp_normal};
   tally_.pp_contacts.assign(p_.radial_bins, 0);
   tally_.pp_sliding.assign(p_.radial_bins, 0);
+  for (ThreadPart& part : parts_) {
+    part.pp_contacts.assign(p_.radial_bins, 0);
+    part.pp_sliding.assign(p_.radial_bins, 0);
+  }
   try {
     compute_forces();
   } catch (const BlowUp& e) {  // not a blow-up: the initial state is impossible
@@ -57,43 +69,120 @@ void Simulation::step() {
   // at the new time with the old forces, v + h F/m: the half-step velocity would lag by dt/2
   // and make the restitution err by O(dt) (1-2 % at dt = tc/50), the prediction by O(dt^2).
   kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, h, d_.dt, d_.mass,
-                     d_.inertia, p_.rotations);
+                     d_.inertia, p_.rotations, {range_start_, threads_});
   ++steps_;
   time_ = static_cast<double>(steps_) * d_.dt;
   compute_forces();
-  const long bad = kick_and_check(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations);
+  const long bad = kick_and_check(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations, {range_start_, threads_});
   if (bad >= 0) blow_up(static_cast<int>(bad), "has a velocity or spin that is not finite");
 }
 
+void Simulation::ThreadPart::reset(double overlap_so_far) {
+  vane_work = disc_work = friction_loss = damping_loss = elastic_energy = 0.0;
+  max_overlap = overlap_so_far;
+  std::fill(pp_contacts.begin(), pp_contacts.end(), 0);
+  std::fill(pp_sliding.begin(), pp_sliding.end(), 0);
+  deferred.clear();
+  on_vane0.clear();
+  newly_left = 0;
+  bad_bead = -1;
+  bad_what.clear();
+}
+
+void Simulation::ThreadPart::fail(int bead, std::string what) {
+  if (bad_bead >= 0) return;  // the first one counts
+  bad_bead = bead;
+  bad_what = std::move(what);
+}
+
+// The force loop. The beads are cut into one range per thread (ranges of equal work, counted as
+// one per listed pair and one per bead); for each range, its thread computes the forces of the
+// pairs whose first bead is in it, then the vanes' and the disc's on its beads. A pair's force on
+// a bead of a later range is put aside and added by that range's thread once all are done with
+// the pairs, so that no two threads write the same bead and the sums do not depend on timing.
+// With one thread this is the plain sequential loop.
 void Simulation::compute_forces() {
+  neighbours_.update(beads_.position, time_);
+  const int n = static_cast<int>(beads_.size());
+  const Vec3 weight = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);
+  const int ranges = threads_;
+  const long work = static_cast<long>(neighbours_.pairs().size()) + n;
+  range_start_.assign(ranges + 1, n);
+  range_start_[0] = 0;
+  for (int r = 1, i = 0; r < ranges; ++r) {
+    const long target = work * r / ranges;
+    int lo = i, hi = n;  // the first bead i with first_pair(i) + i >= target (increasing in i)
+    while (lo < hi) {
+      const int mid = lo + (hi - lo) / 2;
+      if (neighbours_.first_pair(mid) + mid < target) lo = mid + 1;
+      else hi = mid;
+    }
+    range_start_[r] = i = lo;
+  }
+  in_parallel(threads_, [&](int t, int team) {
+    for (int r = t; r < ranges; r += team) {  // one range per thread, unless the team is smaller
+      ThreadPart& part = parts_[r];
+      part.reset(max_overlap_);
+      const int first = range_start_[r], last = range_start_[r + 1];
+      for (int k = first; k < last; ++k) {
+        force_[k] = weight;
+        torque_[k].setZero();
+      }
+      pair_forces(first, last, part);
+    }
+#pragma omp barrier
+    for (int r = t; r < ranges; r += team) {
+      ThreadPart& part = parts_[r];
+      const int first = range_start_[r], last = range_start_[r + 1];
+      for (int u = 0; u < r; ++u)
+        for (const Deferred& d : parts_[u].deferred)
+          if (d.bead >= first && d.bead < last) {
+            force_[d.bead] += d.force;
+            torque_[d.bead] += d.torque;
+          }
+      vane_forces(first, last, part);
+      if (disc_.enabled) disc_forces(first, last, part);
+    }
+  });
   tally_.vane_work = tally_.disc_work = tally_.friction_loss = tally_.damping_loss = tally_.elastic_energy = 0.0;
   std::fill(tally_.pp_contacts.begin(), tally_.pp_contacts.end(), 0);
   std::fill(tally_.pp_sliding.begin(), tally_.pp_sliding.end(), 0);
-  const Vec3 weight = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);
-  for (std::size_t k = 0; k < beads_.size(); ++k) {
-    force_[k] = weight;
-    torque_[k].setZero();
+  on_vane0_.clear();
+  for (int r = 0; r < ranges; ++r) {
+    const ThreadPart& part = parts_[r];
+    on_vane0_.insert(on_vane0_.end(), part.on_vane0.begin(), part.on_vane0.end());
+    left_count_ += part.newly_left;
+    tally_.vane_work += part.vane_work;
+    tally_.disc_work += part.disc_work;
+    tally_.friction_loss += part.friction_loss;
+    tally_.damping_loss += part.damping_loss;
+    tally_.elastic_energy += part.elastic_energy;
+    for (std::size_t b = 0; b < tally_.pp_contacts.size(); ++b) {
+      tally_.pp_contacts[b] += part.pp_contacts[b];
+      tally_.pp_sliding[b] += part.pp_sliding[b];
+    }
+    max_overlap_ = std::max(max_overlap_, part.max_overlap);
   }
-  pair_forces();
-  vane_forces();
-  if (disc_.enabled) disc_forces();
+  for (int r = 0; r < ranges; ++r)
+    if (parts_[r].bad_bead >= 0) blow_up(parts_[r].bad_bead, parts_[r].bad_what);
 }
 
-void Simulation::pair_forces() {
-  neighbours_.update(beads_.position, time_);
+void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, contact2 = 4.0 * R * R;
   const TurningFrame frame = vane_.frame(time_);
   const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
   const auto& x = beads_.position;
   const auto& v = predicted_velocity_;
   const auto& w = predicted_spin_;
-  for (BeadPair& pair : neighbours_.pairs()) {
+  std::vector<BeadPair>& pairs = neighbours_.pairs();
+  for (int q = neighbours_.first_pair(first), end = neighbours_.first_pair(last); q < end; ++q) {
+    BeadPair& pair = pairs[q];
     const int i = pair.i, j = pair.j;
     const Vec3 d = x[i] - x[j];
     const double r2 = d.squaredNorm();
     if (r2 >= contact2) {
       if (pair.touching) {  // the contact opened: its spring's energy is released
-        tally_.friction_loss += 0.5 * d_.kt * pair.spring.squaredNorm();
+        part.friction_loss += 0.5 * d_.kt * pair.spring.squaredNorm();
         pair.spring.setZero();
         pair.touching = false;
       }
@@ -102,28 +191,32 @@ void Simulation::pair_forces() {
     const double r = std::sqrt(r2);
     const Vec3 n = d / r;
     const double overlap = 2.0 * R - r;
-    if (overlap > max_overlap_) {
-      max_overlap_ = overlap;
-      if (overlap > blow_up_overlap_) blow_up(i, "overlaps bead " + std::to_string(j));
+    if (overlap > part.max_overlap) {
+      part.max_overlap = overlap;
+      if (overlap > blow_up_overlap_) part.fail(i, "overlaps bead " + std::to_string(j));
     }
     const Vec3 u = v[i] - v[j] - R * (w[i] + w[j]).cross(n);
     const Vec3 spring = pair.touching ? carry_spring_to_plane(pair.spring, n) : Vec3::Zero();
     const ContactForce c = contact_force(pair_law_, {overlap, n, u, spring}, d_.dt);
     pair.spring = c.spring;
     pair.touching = true;
-    force_[i] += c.force;
-    force_[j] -= c.force;
     const Vec3 tau = -R * n.cross(c.force);
+    force_[i] += c.force;
     torque_[i] += tau;
-    torque_[j] += tau;
-    tally_.friction_loss += c.friction_loss;
-    tally_.damping_loss += c.damping_loss;
-    tally_.elastic_energy += c.elastic_energy;
+    if (j < last) {
+      force_[j] -= c.force;
+      torque_[j] += tau;
+    } else {
+      part.deferred.push_back({j, -c.force, tau});
+    }
+    part.friction_loss += c.friction_loss;
+    part.damping_loss += c.damping_loss;
+    part.elastic_energy += c.elastic_energy;
     const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
     if (xc >= 0.0 && xc < p_.length) {
       const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), p_.radial_bins - 1);
-      ++tally_.pp_contacts[bin];
-      if (c.sliding) ++tally_.pp_sliding[bin];
+      ++part.pp_contacts[bin];
+      if (c.sliding) ++part.pp_sliding[bin];
     }
   }
 }
@@ -132,12 +225,13 @@ void Simulation::pair_forces() {
 // contact, the bead's distance d from it, the contact's record (spring in the plane's turning
 // frame, so that it turns with the plane: the paper's rotation matrix).
 void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Vec3& n, double distance,
-                              const ContactParams& law, WallContact& wc, double& work, const char* what) {
+                              const ContactParams& law, WallContact& wc, double& work, ThreadPart& part,
+                              const char* what) {
   const double R = p_.radius;
   const double overlap = R - distance;
-  if (overlap > max_overlap_) {
-    max_overlap_ = overlap;
-    if (overlap > blow_up_overlap_) blow_up(static_cast<int>(k), std::string("overlaps ") + what);
+  if (overlap > part.max_overlap) {
+    part.max_overlap = overlap;
+    if (overlap > blow_up_overlap_) part.fail(static_cast<int>(k), std::string("overlaps ") + what);
   }
   const Vec3& x = beads_.position[k];
   const Vec3 contact = x - distance * n;  // lab frame, on the plane
@@ -148,9 +242,9 @@ void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Ve
   force_[k] += c.force;
   torque_[k] += -R * n.cross(c.force);
   work += c.force.dot(wall_velocity) * d_.dt;
-  tally_.friction_loss += c.friction_loss;
-  tally_.damping_loss += c.damping_loss;
-  tally_.elastic_energy += c.elastic_energy;
+  part.friction_loss += c.friction_loss;
+  part.damping_loss += c.damping_loss;
+  part.elastic_energy += c.elastic_energy;
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
@@ -158,50 +252,51 @@ void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Ve
   wc.spring = frame.to_local(c.spring);
 }
 
-void Simulation::release(WallContact& wc) {
+void Simulation::release(WallContact& wc, ThreadPart& part) {
   if (!wc.touching) return;
-  tally_.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
+  part.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
   wc = WallContact{};
 }
 
-void Simulation::vane_forces() {
+void Simulation::vane_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius;
   const int count = vane_.count;
-  const std::size_t n = beads_.size();
   for (int v = 0; v < count; ++v) {
     const TurningFrame blade = vane_.blade(v, time_);
-    for (std::size_t k = 0; k < n; ++k) {
-      WallContact& wc = wall_[k * count + v];
+    for (int k = first; k < last; ++k) {
+      WallContact& wc = wall_[static_cast<std::size_t>(k) * count + v];
       const Vec3& x = beads_.position[k];
       // The distance from the vane's plane first: most beads are not within R of it. (A bead that
       // has left the vanes for good has no contact, and none to release.)
       const double distance = x.dot(blade.normal);
       const Vec3 q(x.dot(blade.radial), distance, x.dot(blade.up));
       if (distance < 0.0 || distance >= R || left_[k] || !vane_.touches(q, R)) {
-        release(wc);
+        release(wc, part);
         continue;
       }
-      wall_contact(k, blade, blade.normal, distance, wall_law_, wc, tally_.vane_work, "a vane");
+      wall_contact(k, blade, blade.normal, distance, wall_law_, wc, part.vane_work, part, "a vane");
       wc.point = Vec3(q.x(), 0.0, q.z());
+      if (v == 0) part.on_vane0.push_back(k);
     }
   }
-  for (std::size_t k = 0; k < n; ++k)
+  for (int k = first; k < last; ++k)
     if (!left_[k] && vane_.beyond(beads_.position[k])) {
       left_[k] = 1;
-      for (int v = 0; v < count; ++v) release(wall_[k * count + v]);
+      ++part.newly_left;
+      for (int v = 0; v < count; ++v) release(wall_[static_cast<std::size_t>(k) * count + v], part);
     }
 }
 
-void Simulation::disc_forces() {
+void Simulation::disc_forces(int first, int last, ThreadPart& part) {
   const TurningFrame frame = vane_.frame(time_);
-  for (std::size_t k = 0; k < beads_.size(); ++k) {
+  for (int k = first; k < last; ++k) {
     WallContact& wc = disc_contact_[k];
     const Vec3& x = beads_.position[k];
     if (!disc_.touches(x, p_.radius)) {
-      release(wc);
+      release(wc, part);
       continue;
     }
-    wall_contact(k, frame, frame.up, x.z() - disc_.z, disc_law_, wc, tally_.disc_work, "the disc");
+    wall_contact(k, frame, frame.up, x.z() - disc_.z, disc_law_, wc, part.disc_work, part, "the disc");
     wc.point = frame.to_local(x);
   }
 }

@@ -41,7 +41,9 @@ class BlowUp : public std::runtime_error {
 
 class Simulation {
  public:
-  Simulation(const Params& params, Beads beads);
+  // threads: of the force loop (1 to kMaxThreads, threads.hpp); the results depend on it only
+  // through the order in which forces are summed.
+  Simulation(const Params& params, Beads beads, int threads = 1);
 
   void step();  // advance by one time step
 
@@ -61,18 +63,40 @@ class Simulation {
   }
   const WallContact& disc_contact(std::size_t k) const { return disc_contact_[k]; }
   const std::vector<char>& left_vane() const { return left_; }
+  long long left_count() const { return left_count_; }  // beads that have left the vanes
+  // The beads touching vane 0 at the last force evaluation, in increasing order.
+  const std::vector<int>& beads_on_vane0() const { return on_vane0_; }
   const StepTally& tally() const { return tally_; }
   const NeighbourList& neighbours() const { return neighbours_; }
   double max_overlap() const { return max_overlap_; }  // m, largest overlap seen so far
+  int threads() const { return threads_; }
 
  private:
+  // What one thread of the force loop sums on its own: energies (J), the largest overlap (m),
+  // the bead-bead contacts per radial bin, the forces on beads of later threads' ranges, and the
+  // first blow-up it met (thrown once the threads are done).
+  struct Deferred {
+    int bead;
+    Vec3 force, torque;
+  };
+  struct ThreadPart {
+    double vane_work, disc_work, friction_loss, damping_loss, elastic_energy, max_overlap;
+    std::vector<long long> pp_contacts, pp_sliding;
+    std::vector<Deferred> deferred;
+    std::vector<int> on_vane0;  // the range's beads touching vane 0
+    long long newly_left;
+    int bad_bead;
+    std::string bad_what;
+    void reset(double overlap_so_far);
+    void fail(int bead, std::string what);
+  };
   void compute_forces();
-  void pair_forces();
-  void vane_forces();
-  void disc_forces();
+  void pair_forces(int first, int last, ThreadPart& part);  // the pairs of beads [first, last)
+  void vane_forces(int first, int last, ThreadPart& part);
+  void disc_forces(int first, int last, ThreadPart& part);
   void wall_contact(std::size_t k, const TurningFrame& frame, const Vec3& n, double distance,
-                    const ContactParams& law, WallContact& wc, double& work, const char* what);
-  void release(WallContact& wc);  // the contact opened: its spring's energy is lost
+                    const ContactParams& law, WallContact& wc, double& work, ThreadPart& part, const char* what);
+  void release(WallContact& wc, ThreadPart& part);  // the contact opened: its spring's energy is lost
   [[noreturn]] void blow_up(int bead, const std::string& what) const;
 
   Params p_;
@@ -85,6 +109,8 @@ class Simulation {
   std::vector<WallContact> wall_;          // [bead * vane count + vane]
   std::vector<WallContact> disc_contact_;  // [bead]
   std::vector<char> left_;
+  long long left_count_ = 0;
+  std::vector<int> on_vane0_;
   NeighbourList neighbours_;
   ContactParams pair_law_, wall_law_, disc_law_;
   StepTally tally_;
@@ -92,6 +118,9 @@ class Simulation {
   long long steps_ = 0;
   double max_overlap_ = 0.0;
   double blow_up_overlap_;  // m
+  int threads_;
+  std::vector<ThreadPart> parts_;  // [thread]
+  std::vector<int> range_start_;   // thread t's beads: [range_start_[t], range_start_[t+1])
 };
 
 }  // namespace vanedem

@@ -1,17 +1,19 @@
 // The same experiment and seed give identical series, bit for bit.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstring>
 
 #include "packing.hpp"
 #include "recorder.hpp"
 #include "simulation.hpp"
+#include "threads.hpp"
 
 using namespace vanedem;
 
 namespace {
-Series run_once(const Params& p) {
-  Simulation sim(p, initial_beads(p));
+Series run_once(const Params& p, int threads = 1) {
+  Simulation sim(p, initial_beads(p), threads);
   Recorder rec(sim);
   rec.observe(sim);
   while (sim.time() < p.duration) {
@@ -37,4 +39,69 @@ TEST(Determinism, SameSeedSameSeriesBitForBit) {
   }
   EXPECT_EQ(a.pp_contacts, b.pp_contacts);
   EXPECT_GT(a.columns.at("W_vane").back(), 0.0);  // something happened
+}
+
+// Threads (OpenMP builds) share out the beads but must not change the physics: the forces of one
+// evaluation are those of one thread up to the order of summation (round-off), the same threads
+// give the same run bit for bit, and the energy balance closes as well.
+class Threads : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    if (kMaxThreads < 3) GTEST_SKIP() << "this build has no OpenMP";
+  }
+};
+
+TEST_F(Threads, SameForcesAsOneThreadUpToRoundOff) {
+  Params p;  // the paper's 1500 beads, a few hundred steps into the impact: many contacts
+  p.snapshot_interval = 0;
+  Simulation one(p, initial_beads(p), 1), three(p, initial_beads(p), 3);
+  for (int k = 0; k < 3000; ++k) {
+    one.step();
+    three.step();
+  }
+  ASSERT_GT(one.neighbours().pairs().size(), 1000u);
+  double worst = 0.0, largest = 0.0;
+  for (std::size_t k = 0; k < one.beads().size(); ++k) {
+    worst = std::max(worst, (one.beads().position[k] - three.beads().position[k]).norm());
+    largest = std::max(largest, one.beads().velocity[k].norm());
+  }
+  ASSERT_GT(largest, 1.0);  // m/s: the vane has hit the beads
+  // The runs part by round-off only, amplified by the collisions: far below a bead radius.
+  EXPECT_LT(worst, 1e-6 * p.radius);
+  EXPECT_EQ(one.left_count(), three.left_count());
+}
+
+TEST_F(Threads, SameThreadsSameSeriesBitForBit) {
+  Params p;
+  p.count = 400;
+  p.duration = 0.01;
+  p.snapshot_interval = 0;
+  const Series a = run_once(p, 2), b = run_once(p, 2);
+  for (const auto& [name, column] : a.columns)
+    EXPECT_EQ(0, std::memcmp(column.data(), b.columns.at(name).data(), column.size() * sizeof(double))) << name;
+}
+
+TEST_F(Threads, EnergyBalanceClosesWithThreads) {
+  Params p;  // the paper's run, to the end, as the energy-ledger test: the same bound
+  p.snapshot_interval = 0;
+  Simulation sim(p, initial_beads(p), 2);
+  Recorder rec(sim);
+  rec.observe(sim);
+  while (rec.beads_left() < static_cast<long long>(sim.beads().size()) && sim.time() < 0.5) {
+    sim.step();
+    rec.observe(sim);
+  }
+  rec.finish(sim);
+  const auto& c = rec.series().columns;
+  const std::size_t last = rec.series().rows - 1;
+  const double work_end = c.at("W_vane")[last] + c.at("W_gravity")[last];
+  ASSERT_GT(work_end, 100.0);  // J
+  double worst = 0;
+  for (std::size_t r = 0; r <= last; ++r) {
+    const double work = c.at("W_vane")[r] + c.at("W_disc")[r] + c.at("W_gravity")[r];
+    const double energy = c.at("E_trans")[r] - c.at("E_trans")[0] + c.at("E_rot")[r] - c.at("E_rot")[0] +
+                          c.at("E_elastic")[r] + c.at("E_friction")[r] + c.at("E_damping")[r];
+    worst = std::max(worst, std::fabs(work - energy) / work_end);
+  }
+  EXPECT_LT(worst, 1e-4);
 }

@@ -126,6 +126,11 @@ TEST_F(InputErrors, BadSet) {
   expect_refused(e + " --set contact.mu_wall=abc", {"--set contact.mu_wall=abc", "is not a value"});
   expect_refused(e + " --set contact.mu_wall=-1", {"--set: contact.mu_wall = -1", ">= 0"});
 }
+TEST_F(InputErrors, ThreadsOutOfRange) {
+  expect_refused(experiment("") + " --threads 0", {"threads = 0", "1 to"});
+  expect_refused(experiment("") + " --threads 1000", {"threads = 1000"});
+}
+
 TEST_F(InputErrors, UnwritableOutput) {
   const std::string e = experiment("");
   const Result r = run(e + " -o /nonexistent-dir/out.h5 --quiet");
