@@ -3,6 +3,7 @@
 
   bench/run_bench.py [--reps 5] [--duration 0.05] [--codes vanedem,liggghts,lammps]
   bench/run_bench.py --scaling [--reps 3] [--scaling-duration 0.02] [--counts 1500,15000,150000]
+                     [--threads 1,2]
   bench/run_bench.py --tune [--duration 0.05]      (the settings of LIGGGHTS and LAMMPS)
 
 Comparison mode: for repetition k = 1..reps, one packing of 1500 beads (bench/gen_packing.py,
@@ -26,7 +27,8 @@ plain Sum|T| / Sum N is printed as "raw" (docs/performance.md, "Where the other 
 Scaling mode: vanedem only, at 1500, 15 000 and 150 000 beads: the same flow in a box scaled by
 s = (N/1500)^(1/2) across the vane (y) and in height (z), x in [0, 33 R] as in the paper, the vane's
 z range scaled by s too, beads placed by vanedem itself (seeded); prints the cost per bead-step
-relative to 1500.
+relative to 1500, and with --threads 1,2 the speed-up of vanedem's threads (`vanedem run
+--threads N`) over one thread, on the same packings, the thread counts alternating.
 
 Everything is written under --workdir (default /tmp/vanedem-bench); the last lines printed are a
 Markdown table for docs/performance.md.
@@ -367,6 +369,7 @@ def tune(args):
 
 def scaling(args):
     counts = [int(c) for c in args.counts.split(",")]
+    thread_counts = [int(t) for t in args.threads.split(",")]
     wd = args.workdir
     os.makedirs(wd, exist_ok=True)
     base_box = np.array([33 * R, 23 * R, 26 * R])
@@ -380,46 +383,55 @@ def scaling(args):
         sets = [f"particles.count={n}", f"particles.box_max=[{box[0]!r},{box[1]!r},{box[2]!r}]",
                 f"vane.z_min={ZMIN * s!r}", f"vane.z_max={ZMAX * s!r}",
                 f"run.duration={args.scaling_duration}"]
-        times = []
+        times = {t: [] for t in thread_counts}
         contacts = []
         steps = None
         for k in range(1, args.reps + 1):
-            out = os.path.join(wd, f"scaling_{n}_{k}.h5")
-            cmd = [args.vanedem, "run", os.path.join(HERE, "bench.toml")]
-            for x in sets + [f"particles.seed={k}"]:
-                cmd += ["--set", x]
-            cmd += ["-o", out, "--quiet"]
-            run_cmd(cmd, os.path.join(wd, f"scaling_{n}_{k}.log"), wd, args.cpu)  # (wall, cpu)
-            with h5py.File(out, "r") as f:
-                times.append(float(f.attrs["wall_time"]))
-                steps = int(f.attrs["steps"])
-                nb = int(f.attrs["bead_count"])
-                revision = f"{f.attrs['engine_version']} ({f.attrs['source_revision']})"
-                # bead-bead contacts per bead and step (pp_contacts: sums over the steps)
-                contacts.append(float(f["series/pp_contacts"][:].sum()) / (nb * steps))
-            if not args.keep:
-                os.remove(out)
-            print(f"N {n:7d} rep {k}: loop {times[-1]:8.3f} s, {steps} steps, "
-                  f"{nb * steps / times[-1]:.3e} bead-steps/s", flush=True)
-        med = statistics.median(times)
-        rows.append((n, s, steps, med, med / (n * steps), float(np.mean(contacts))))
-    c0 = rows[0][4]
+            # the thread counts alternate within each repetition (same packing), so that a change
+            # in the machine's load falls on all of them
+            for t in thread_counts:
+                out = os.path.join(wd, f"scaling_{n}_{k}_{t}.h5")
+                cmd = [args.vanedem, "run", os.path.join(HERE, "bench.toml")]
+                for x in sets + [f"particles.seed={k}"]:
+                    cmd += ["--set", x]
+                cmd += ["-o", out, "--quiet", "--threads", str(t)]
+                # (--threads sets the team itself; OMP_NUM_THREADS=1 from env1() does not limit it)
+                run_cmd(cmd, os.path.join(wd, f"scaling_{n}_{k}_{t}.log"), wd,
+                        args.cpu if t == 1 else None)
+                with h5py.File(out, "r") as f:
+                    times[t].append(float(f.attrs["wall_time"]))
+                    steps = int(f.attrs["steps"])
+                    nb = int(f.attrs["bead_count"])
+                    revision = f"{f.attrs['engine_version']} ({f.attrs['source_revision']})"
+                    # bead-bead contacts per bead and step (pp_contacts: sums over the steps)
+                    if t == thread_counts[0]:
+                        contacts.append(float(f["series/pp_contacts"][:].sum()) / (nb * steps))
+                if not args.keep:
+                    os.remove(out)
+                print(f"N {n:7d} rep {k} threads {t}: loop {times[t][-1]:8.3f} s, {steps} steps, "
+                      f"{nb * steps / times[t][-1]:.3e} bead-steps/s", flush=True)
+        for t in thread_counts:
+            med = statistics.median(times[t])
+            rows.append((n, s, steps, t, med, med / (n * steps), float(np.mean(contacts)),
+                         statistics.median(times[thread_counts[0]]) / med))
+    base = {t: next(r[5] for r in rows if r[3] == t) for t in thread_counts}  # cost at the first N
     print()
     print(f"vanedem {revision}")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(on {os.cpu_count()} cores)")
-    print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'median s':>9s} {'ns/bead-step':>13s} "
-          f"{'bead-steps/s':>13s} {'cost / ' + str(rows[0][0]):>12s} {'contacts/bead':>14s}")
-    for n, s, steps, med, c, z in rows:
-        print(f"{n:7d} {s:6.3f} {steps:6d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} "
-              f"{c / c0:12.2f} {z:14.3f}")
+    print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'threads':>7s} {'median s':>9s} {'ns/bead-step':>13s} "
+          f"{'bead-steps/s':>13s} {'cost / ' + str(counts[0]):>12s} {'speed-up':>9s} {'contacts/bead':>14s}")
+    for n, s, steps, t, med, c, z, up in rows:
+        print(f"{n:7d} {s:6.3f} {steps:6d} {t:7d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} "
+              f"{c / base[t]:12.2f} {up:9.2f} {z:14.3f}")
     print("\n<!-- markdown table -->")
-    print(f"| beads | y, z scale | steps | median loop time (s) | ns per bead-step | "
-          f"bead-steps/s | cost / {rows[0][0]} | bead-bead contacts per bead |")
-    print("|---|---|---|---|---|---|---|---|")
-    for n, s, steps, med, c, z in rows:
-        print(f"| {n} | {s:.3f} | {steps} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
-              f"{c / c0:.2f} | {z:.2f} |")
+    print(f"| beads | y, z scale | steps | threads | median loop time (s) | ns per bead-step | "
+          f"bead-steps/s | cost / {counts[0]} (same threads) | speed-up over {thread_counts[0]} thread | "
+          f"bead-bead contacts per bead |")
+    print("|---|---|---|---|---|---|---|---|---|---|")
+    for n, s, steps, t, med, c, z, up in rows:
+        print(f"| {n} | {s:.3f} | {steps} | {t} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
+              f"{c / base[t]:.2f} | {up:.2f} | {z:.2f} |")
     return 0
 
 
@@ -432,6 +444,8 @@ def main():
     ap.add_argument("--blocks", type=int, default=10, help="time blocks for the within-run noise")
     ap.add_argument("--scaling", action="store_true", help="the scaling mode (vanedem only)")
     ap.add_argument("--scaling-duration", type=float, default=0.02)
+    ap.add_argument("--threads", default="1",
+                    help="scaling mode: thread counts of vanedem to run, e.g. 1,2 (OpenMP builds)")
     ap.add_argument("--tune", action="store_true",
                     help="time LIGGGHTS and LAMMPS over their neighbour skin (and LIGGGHTS' mesh)")
     ap.add_argument("--counts", default="1500,15000,150000")

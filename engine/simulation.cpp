@@ -189,7 +189,7 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
       continue;
     }
     const double r = std::sqrt(r2);
-    const Vec3 n = d / r;
+    const Vec3 n = d * (1.0 / r);
     const double overlap = 2.0 * R - r;
     if (overlap > part.max_overlap) {
       part.max_overlap = overlap;
@@ -248,8 +248,8 @@ void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Ve
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
-  wc.tangential_force = frame.to_local(c.force - c.normal * n);
   wc.spring = frame.to_local(c.spring);
+  wc.tangential_force = -d_.kt * wc.spring;  // T = -Kt spring (contact_law.hpp)
 }
 
 void Simulation::release(WallContact& wc, ThreadPart& part) {
