@@ -412,8 +412,10 @@ def scaling(args):
                       f"{nb * steps / times[t][-1]:.3e} bead-steps/s", flush=True)
         for t in thread_counts:
             med = statistics.median(times[t])
-            rows.append((n, s, steps, t, med, med / (n * steps), float(np.mean(contacts)),
-                         statistics.median(times[thread_counts[0]]) / med))
+            # speed-up: the median over the repetitions of the paired ratio (same packing, run
+            # one after the other), steadier than a ratio of medians when the machine drifts
+            up = statistics.median(a / b for a, b in zip(times[thread_counts[0]], times[t]))
+            rows.append((n, s, steps, t, med, med / (n * steps), float(np.mean(contacts)), up))
     base = {t: next(r[5] for r in rows if r[3] == t) for t in thread_counts}  # cost at the first N
     print()
     print(f"vanedem {revision}")
@@ -432,12 +434,14 @@ def scaling(args):
     for n, s, steps, t, med, c, z, up in rows:
         print(f"| {n} | {s:.3f} | {steps} | {t} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
               f"{c / base[t]:.2f} | {up:.2f} | {z:.2f} |")
+    print(f"(speed-up: median over the {args.reps} repetitions of the ratio of loop times, paired by packing)")
     return 0
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
-    ap.add_argument("--reps", type=int, default=5, help="repetitions (packings) per code")
+    ap.add_argument("--reps", type=int, default=None,
+                    help="repetitions (packings) per code: 5, or 3 in the scaling mode")
     ap.add_argument("--duration", type=float, default=0.05, help="simulated time (s)")
     ap.add_argument("--codes", default="vanedem,liggghts,lammps",
                     help="comma-separated; the first is the reference of the ratios")
@@ -457,6 +461,8 @@ def main():
                     help="clamp the normal force at 0 (vanedem contact.clamp_normal, LIGGGHTS "
                          "limitForce; LAMMPS' gran/hooke/history has no such option)")
     a = ap.parse_args()
+    if a.reps is None:
+        a.reps = 3 if a.scaling else 5
     for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling else []) + \
                (["lmp"] if "lammps" in a.codes and not a.scaling else []):
         if shutil.which(exe) is None:
