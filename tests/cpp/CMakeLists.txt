@@ -26,3 +26,4 @@ endforeach()
 # The thread tests run 2 and 3 threads: ctest -jN counts them as 3 jobs, so that they do not
 # share the cores with other tests (OpenMP threads that wait spin, and slow each other down).
 set_tests_properties(test_determinism PROPERTIES PROCESSORS 3)
+set_tests_properties(test_energy_ledger PROPERTIES PROCESSORS 2)

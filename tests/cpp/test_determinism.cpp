@@ -42,8 +42,8 @@ TEST(Determinism, SameSeedSameSeriesBitForBit) {
 }
 
 // Threads (OpenMP builds) share out the beads but must not change the physics: the forces of one
-// evaluation are those of one thread up to the order of summation (round-off), the same threads
-// give the same run bit for bit, and the energy balance closes as well.
+// evaluation are those of one thread up to the order of summation (round-off), and the same
+// threads give the same run bit for bit. (The energy balance with threads: test_energy_ledger.)
 class Threads : public ::testing::Test {
  protected:
   void SetUp() override {
@@ -79,29 +79,4 @@ TEST_F(Threads, SameThreadsSameSeriesBitForBit) {
   const Series a = run_once(p, 2), b = run_once(p, 2);
   for (const auto& [name, column] : a.columns)
     EXPECT_EQ(0, std::memcmp(column.data(), b.columns.at(name).data(), column.size() * sizeof(double))) << name;
-}
-
-TEST_F(Threads, EnergyBalanceClosesWithThreads) {
-  Params p;  // the paper's run, to the end, as the energy-ledger test: the same bound
-  p.snapshot_interval = 0;
-  Simulation sim(p, initial_beads(p), 2);
-  Recorder rec(sim);
-  rec.observe(sim);
-  while (rec.beads_left() < static_cast<long long>(sim.beads().size()) && sim.time() < 0.5) {
-    sim.step();
-    rec.observe(sim);
-  }
-  rec.finish(sim);
-  const auto& c = rec.series().columns;
-  const std::size_t last = rec.series().rows - 1;
-  const double work_end = c.at("W_vane")[last] + c.at("W_gravity")[last];
-  ASSERT_GT(work_end, 100.0);  // J
-  double worst = 0;
-  for (std::size_t r = 0; r <= last; ++r) {
-    const double work = c.at("W_vane")[r] + c.at("W_disc")[r] + c.at("W_gravity")[r];
-    const double energy = c.at("E_trans")[r] - c.at("E_trans")[0] + c.at("E_rot")[r] - c.at("E_rot")[0] +
-                          c.at("E_elastic")[r] + c.at("E_friction")[r] + c.at("E_damping")[r];
-    worst = std::max(worst, std::fabs(work - energy) / work_end);
-  }
-  EXPECT_LT(worst, 1e-4);
 }

@@ -10,12 +10,21 @@
 #include "packing.hpp"
 #include "recorder.hpp"
 #include "simulation.hpp"
+#include "threads.hpp"
 
 using namespace vanedem;
 
-TEST(EnergyLedger, ClosesOnThePaperRun) {
+namespace {
+// The paper run to the end on `threads` threads: its series and the worst imbalance of the
+// ledger over the rows, relative to the total work at the end.
+struct Ledger {
+  Series series;
+  double work_end, worst;
+};
+
+Ledger paper_run(int threads) {
   const Experiment ex = load_experiment(VANEDEM_SOURCE_DIR "/experiments/paper.toml", {"output.snapshot_interval=0"});
-  Simulation sim(ex.params, initial_beads(ex.params));
+  Simulation sim(ex.params, initial_beads(ex.params), threads);
   Recorder rec(sim);
   rec.observe(sim);
   while (rec.beads_left() < static_cast<long long>(sim.beads().size()) && sim.time() < 0.5) {
@@ -26,7 +35,6 @@ TEST(EnergyLedger, ClosesOnThePaperRun) {
   const auto& c = rec.series().columns;
   const std::size_t last = rec.series().rows - 1;
   const double work_end = c.at("W_vane")[last] + c.at("W_disc")[last] + c.at("W_gravity")[last];
-  ASSERT_GT(work_end, 100.0);  // J: the vane flings 1500 beads of 0.2 g to tens of m/s
   double worst = 0;
   for (std::size_t r = 0; r <= last; ++r) {
     const double work = c.at("W_vane")[r] + c.at("W_disc")[r] + c.at("W_gravity")[r];
@@ -34,9 +42,26 @@ TEST(EnergyLedger, ClosesOnThePaperRun) {
                           c.at("E_elastic")[r] + c.at("E_friction")[r] + c.at("E_damping")[r];
     worst = std::max(worst, std::fabs(work - energy) / work_end);
   }
-  EXPECT_LT(worst, 1e-4);
+  return {rec.series(), work_end, worst};
+}
+}  // namespace
+
+TEST(EnergyLedger, ClosesOnThePaperRun) {
+  const Ledger l = paper_run(1);
+  ASSERT_GT(l.work_end, 100.0);  // J: the vane flings 1500 beads of 0.2 g to tens of m/s
+  EXPECT_LT(l.worst, 1e-4);
   // Every term is there: the losses are not negligible, so the balance tests them.
-  EXPECT_GT(c.at("E_friction")[last], 0.005 * work_end);
-  EXPECT_GT(c.at("E_damping")[last], 0.0005 * work_end);
-  EXPECT_GT(c.at("E_rot")[last], 0.01 * work_end);
+  const auto& c = l.series.columns;
+  const std::size_t last = l.series.rows - 1;
+  EXPECT_GT(c.at("E_friction")[last], 0.005 * l.work_end);
+  EXPECT_GT(c.at("E_damping")[last], 0.0005 * l.work_end);
+  EXPECT_GT(c.at("E_rot")[last], 0.01 * l.work_end);
+}
+
+// Threads (OpenMP builds) share out the beads: the balance must close as well.
+TEST(EnergyLedger, ClosesOnThePaperRunWithTwoThreads) {
+  if (kMaxThreads < 2) GTEST_SKIP() << "this build has no OpenMP";
+  const Ledger l = paper_run(2);
+  ASSERT_GT(l.work_end, 100.0);
+  EXPECT_LT(l.worst, 1e-4);
 }
