@@ -1,6 +1,7 @@
 #pragma once
 // Kinetic energies of the beads, lab frame (paper Eq. 9), in J.
 #include "simulation.hpp"
+#include "threads.hpp"
 
 namespace vanedem {
 
@@ -21,12 +22,21 @@ inline KineticEnergy kinetic_energy(const Simulation& sim) {
   return e;
 }
 
-// Power of gravity on the beads now, W: sum m g.v.
+// Power of gravity on the beads now, W: sum m g.v (read at every step: on the run's threads,
+// each summing a share of the beads).
 inline double gravity_power(const Simulation& sim) {
   const auto& g = sim.params().g;
   const Vec3 weight = sim.derived().mass * Vec3(g[0], g[1], g[2]);
+  const auto& v = sim.beads().velocity;
+  double sums[kMaxThreads] = {};
+  in_parallel(sim.threads(), [&](int t, int team) {
+    const auto [begin, end] = share(static_cast<long>(v.size()), t, team);
+    double p = 0.0;
+    for (long k = begin; k < end; ++k) p += weight.dot(v[k]);
+    sums[t] = p;
+  });
   double p = 0.0;
-  for (const Vec3& v : sim.beads().velocity) p += weight.dot(v);
+  for (const double s : sums) p += s;
   return p;
 }
 
