@@ -25,6 +25,18 @@ std::uint64_t hash_key(std::uint64_t k) {  // splitmix64 finaliser
   return k;
 }
 
+// The two largest of a set of squared displacements (m^2), and the sum of their square roots.
+struct TwoLargest {
+  double first = 0.0, second = 0.0;
+  void add(double d2) {
+    if (d2 > second) {
+      second = std::min(d2, first);
+      first = std::max(d2, first);
+    }
+  }
+  double sum() const { return std::sqrt(first) + std::sqrt(second); }
+};
+
 // The 13 neighbour cells of a half shell: each pair of adjacent cells is visited from one side.
 constexpr int kHalfShell[13][3] = {{1, 0, 0},  {1, 1, 0},  {0, 1, 0},   {-1, 1, 0}, {1, 0, 1},
                                    {1, 1, 1},  {0, 1, 1},  {-1, 1, 1},  {1, 0, -1}, {1, 1, -1},
@@ -34,7 +46,7 @@ constexpr int kHalfShell[13][3] = {{1, 0, 0},  {1, 1, 0},  {0, 1, 0},   {-1, 1, 
 
 NeighbourList::NeighbourList(double radius, double skin, double omega, int threads)
     : cutoff_(2.0 * radius + skin), skin_(skin), cell_size_(2.0 * radius + skin), omega_(omega),
-      pair_start_(1, 0), found_(threads), count_(threads), threads_(threads) {}
+      pair_start_(1, 0), found_(threads), threads_(threads) {}
 
 // A pair left out of the list was farther apart than 2R + skin at the build, so it can touch
 // only once the two beads' displacements since then add up to more than the skin: the list is
@@ -48,40 +60,23 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time) {
     // the rotation about z from the build's time to now, undone: x' = Rz(-angle) x
     const double angle = omega_ * (time - built_time_), c = std::cos(angle), s = std::sin(angle);
     const long n = static_cast<long>(positions.size());
-    double top[kMaxThreads][4] = {};  // m^2: per thread, the two largest in the lab, then turning
+    TwoLargest lab[kMaxThreads], turning[kMaxThreads];  // per thread
     in_parallel(threads_, [&](int t, int team) {
-      double lab1 = 0.0, lab2 = 0.0, turn1 = 0.0, turn2 = 0.0;
       const auto [begin, end] = share(n, t, team);
       for (long k = begin; k < end; ++k) {
         const Vec3& x = positions[k];
         const Vec3& x0 = built_at_[k];
-        const double d2 = (x - x0).squaredNorm();
+        lab[t].add((x - x0).squaredNorm());
         const double dx = c * x.x() + s * x.y() - x0.x(), dy = -s * x.x() + c * x.y() - x0.y(), dz = x.z() - x0.z();
-        const double t2 = dx * dx + dy * dy + dz * dz;
-        if (d2 > lab2) {
-          lab2 = std::min(d2, lab1);
-          lab1 = std::max(d2, lab1);
-        }
-        if (t2 > turn2) {
-          turn2 = std::min(t2, turn1);
-          turn1 = std::max(t2, turn1);
-        }
+        turning[t].add(dx * dx + dy * dy + dz * dz);
       }
-      top[t][0] = lab1, top[t][1] = lab2, top[t][2] = turn1, top[t][3] = turn2;
     });
-    auto two_largest = [&](int column) {  // the sum of the two largest displacements over threads
-      double first = 0.0, second = 0.0;
-      for (int t = 0; t < threads_; ++t)
-        for (int m = column; m < column + 2; ++m) {
-          const double d2 = top[t][m];
-          if (d2 > second) {
-            second = std::min(d2, first);
-            first = std::max(d2, first);
-          }
-        }
-      return std::sqrt(first) + std::sqrt(second);
-    };
-    rebuild = two_largest(0) > skin_ && two_largest(2) > skin_;
+    TwoLargest lab_all, turning_all;
+    for (int t = 0; t < threads_; ++t) {
+      for (const double d2 : {lab[t].first, lab[t].second}) lab_all.add(d2);
+      for (const double d2 : {turning[t].first, turning[t].second}) turning_all.add(d2);
+    }
+    rebuild = lab_all.sum() > skin_ && turning_all.sum() > skin_;
   }
   if (rebuild) {
     build(positions);
@@ -170,48 +165,17 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
       }
     }
   });
-  // 5. The pairs ordered by their bead i (a counting sort, stable, in parallel): the force loop
-  //    shares the beads out among its threads by ranges of i. count_[t][i]: thread t's pairs of
-  //    bead i, then where the first of them goes.
-  const int team_size = threads_;
+  // 5. The pairs ordered by their bead i (a counting sort, stable): the force loop shares the
+  //    beads out among its threads by ranges of i. (Done in parallel too, it gave nothing
+  //    measurable at 150 000 beads on 2 threads.)
   pair_start_.assign(n + 1, 0);
-  std::vector<long> range_total(team_size + 1, 0);
-  in_parallel(threads_, [&](int t, int team) {
-    for (int u = t; u < team_size; u += team) {
-      count_[u].assign(n, 0);
-      for (const BeadPair& p : found_[u]) ++count_[u][p.i];
-    }
-#pragma omp barrier
-    for (int u = t; u < team_size; u += team) {  // the pairs of each share of the beads
-      const auto [begin, end] = share(n, u, team_size);
-      long total = 0;
-      for (long i = begin; i < end; ++i)
-        for (int v = 0; v < team_size; ++v) total += count_[v][i];
-      range_total[u + 1] = total;
-    }
-#pragma omp barrier
-#pragma omp single
-    for (int u = 0; u < team_size; ++u) range_total[u + 1] += range_total[u];
-    for (int u = t; u < team_size; u += team) {
-      const auto [begin, end] = share(n, u, team_size);
-      int next = static_cast<int>(range_total[u]);
-      for (long i = begin; i < end; ++i) {
-        pair_start_[i] = next;
-        for (int v = 0; v < team_size; ++v) {
-          const int c = count_[v][i];
-          count_[v][i] = next;
-          next += c;
-        }
-      }
-    }
-#pragma omp single
-    {
-      pair_start_[n] = static_cast<int>(range_total[team_size]);
-      pairs_.resize(pair_start_[n]);
-    }
-    for (int u = t; u < team_size; u += team)
-      for (const BeadPair& p : found_[u]) pairs_[count_[u][p.i]++] = p;
-  });
+  for (const auto& found : found_)
+    for (const BeadPair& p : found) ++pair_start_[p.i + 1];
+  for (int k = 0; k < n; ++k) pair_start_[k + 1] += pair_start_[k];
+  pairs_.resize(pair_start_[n]);
+  fill_.assign(pair_start_.begin(), pair_start_.end() - 1);
+  for (const auto& found : found_)
+    for (const BeadPair& p : found) pairs_[fill_[p.i]++] = p;
   // 6. Carry the history of the pairs that were touching.
   if (history_.empty()) return;
   const long pair_count = static_cast<long>(pairs_.size());

@@ -39,7 +39,7 @@ class NeighbourList {
   std::vector<BeadPair> pairs_;
   std::vector<int> pair_start_;     // pairs_[pair_start_[i] .. pair_start_[i+1]) have bead i first
   std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build
-  std::vector<std::vector<int>> count_;       // [thread][bead], for the counting sort
+  std::vector<int> fill_;                     // the counting sort's next place for each bead
   int threads_;
   std::vector<BeadPair> history_;   // the list before the last build, ordered by bead i
   std::vector<int> history_start_;  // history_[history_start_[i] .. history_start_[i+1])
