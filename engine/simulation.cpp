@@ -49,7 +49,9 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
   disc_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_disc, p_.clamp_normal};
   tally_.pp_contacts.assign(p_.radial_bins, 0);
   tally_.pp_sliding.assign(p_.radial_bins, 0);
+  on_vane_.resize(vane_.count);
   for (ThreadPart& part : parts_) {
+    part.on_vane.resize(vane_.count);
     part.pp_contacts.assign(p_.radial_bins, 0);
     part.pp_sliding.assign(p_.radial_bins, 0);
   }
@@ -83,7 +85,7 @@ void Simulation::ThreadPart::reset(double overlap_so_far) {
   std::fill(pp_contacts.begin(), pp_contacts.end(), 0);
   std::fill(pp_sliding.begin(), pp_sliding.end(), 0);
   deferred.clear();
-  on_vane0.clear();
+  for (auto& list : on_vane) list.clear();
   newly_left = 0;
   bad_bead = -1;
   bad_what.clear();
@@ -147,10 +149,11 @@ void Simulation::compute_forces() {
   tally_.vane_work = tally_.disc_work = tally_.friction_loss = tally_.damping_loss = tally_.elastic_energy = 0.0;
   std::fill(tally_.pp_contacts.begin(), tally_.pp_contacts.end(), 0);
   std::fill(tally_.pp_sliding.begin(), tally_.pp_sliding.end(), 0);
-  on_vane0_.clear();
+  for (auto& list : on_vane_) list.clear();
   for (int r = 0; r < ranges; ++r) {
     const ThreadPart& part = parts_[r];
-    on_vane0_.insert(on_vane0_.end(), part.on_vane0.begin(), part.on_vane0.end());
+    for (std::size_t v = 0; v < on_vane_.size(); ++v)
+      on_vane_[v].insert(on_vane_[v].end(), part.on_vane[v].begin(), part.on_vane[v].end());
     left_count_ += part.newly_left;
     tally_.vane_work += part.vane_work;
     tally_.disc_work += part.disc_work;
@@ -167,58 +170,87 @@ void Simulation::compute_forces() {
     if (parts_[r].bad_bead >= 0) blow_up(parts_[r].bad_bead, parts_[r].bad_what);
 }
 
+// In two passes: the listed pairs that touch are picked out first (a short loop over all of
+// them: most listed pairs do not touch), then their forces are computed.
 void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, contact2 = 4.0 * R * R;
   const TurningFrame frame = vane_.frame(time_);
   const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
-  const auto& x = beads_.position;
-  const auto& v = predicted_velocity_;
-  const auto& w = predicted_spin_;
-  std::vector<BeadPair>& pairs = neighbours_.pairs();
-  for (int q = neighbours_.first_pair(first), end = neighbours_.first_pair(last); q < end; ++q) {
+  const Vec3* __restrict x = beads_.position.data();
+  const Vec3* __restrict v = predicted_velocity_.data();
+  const Vec3* __restrict w = predicted_spin_.data();
+  Vec3* __restrict force = force_.data();
+  Vec3* __restrict torque = torque_.data();
+  BeadPair* __restrict pairs = neighbours_.pairs().data();
+  const int begin = neighbours_.first_pair(first), end = neighbours_.first_pair(last);
+  std::vector<int>& touching = part.touching_pairs;
+  touching.resize(static_cast<std::size_t>(end - begin));
+  int* __restrict picked = touching.data();
+  int count = 0;
+  double released = 0.0;  // J, the energy of the springs of the contacts that opened
+  for (int q = begin; q < end; ++q) {
     BeadPair& pair = pairs[q];
+    const bool touches = (x[pair.i] - x[pair.j]).squaredNorm() < contact2;
+    picked[count] = q;
+    count += touches;
+    if (!touches && pair.touching) {  // the contact opened: its spring's energy is released
+      released += 0.5 * d_.kt * pair.spring.squaredNorm();
+      pair.spring.setZero();
+      pair.touching = false;
+    }
+  }
+  // The touching pairs in two loops, each with a shorter chain of square roots and divisions per
+  // pair than the whole contact has, so that the processor overlaps several pairs: first the
+  // contact's geometry and its spring carried into the new contact plane, then the contact law.
+  double friction_loss = released, damping_loss = 0.0, elastic_energy = 0.0, max_overlap = part.max_overlap;
+  std::vector<ContactState>& states = part.pair_states;
+  states.resize(static_cast<std::size_t>(count));
+  ContactState* __restrict state = states.data();
+  for (int s = 0; s < count; ++s) {
+    const BeadPair& pair = pairs[picked[s]];
     const int i = pair.i, j = pair.j;
     const Vec3 d = x[i] - x[j];
-    const double r2 = d.squaredNorm();
-    if (r2 >= contact2) {
-      if (pair.touching) {  // the contact opened: its spring's energy is released
-        part.friction_loss += 0.5 * d_.kt * pair.spring.squaredNorm();
-        pair.spring.setZero();
-        pair.touching = false;
-      }
-      continue;
-    }
-    const double r = std::sqrt(r2);
+    const double r = std::sqrt(d.squaredNorm());
     const Vec3 n = d * (1.0 / r);
     const double overlap = 2.0 * R - r;
-    if (overlap > part.max_overlap) {
-      part.max_overlap = overlap;
+    if (overlap > max_overlap) {
+      max_overlap = overlap;
       if (overlap > blow_up_overlap_) part.fail(i, "overlaps bead " + std::to_string(j));
     }
     const Vec3 u = v[i] - v[j] - R * (w[i] + w[j]).cross(n);
     const Vec3 spring = pair.touching ? carry_spring_to_plane(pair.spring, n) : Vec3::Zero();
-    const ContactForce c = contact_force(pair_law_, {overlap, n, u, spring}, d_.dt);
+    state[s] = {overlap, n, u, spring};
+  }
+  for (int s = 0; s < count; ++s) {
+    BeadPair& pair = pairs[picked[s]];
+    const int i = pair.i, j = pair.j;
+    const Vec3& n = state[s].normal;
+    const ContactForce c = contact_force(pair_law_, state[s], d_.dt);
     pair.spring = c.spring;
     pair.touching = true;
     const Vec3 tau = -R * n.cross(c.force);
-    force_[i] += c.force;
-    torque_[i] += tau;
+    force[i] += c.force;
+    torque[i] += tau;
     if (j < last) {
-      force_[j] -= c.force;
-      torque_[j] += tau;
+      force[j] -= c.force;
+      torque[j] += tau;
     } else {
       part.deferred.push_back({j, -c.force, tau});
     }
-    part.friction_loss += c.friction_loss;
-    part.damping_loss += c.damping_loss;
-    part.elastic_energy += c.elastic_energy;
+    friction_loss += c.friction_loss;
+    damping_loss += c.damping_loss;
+    elastic_energy += c.elastic_energy;
     const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
     if (xc >= 0.0 && xc < p_.length) {
       const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), p_.radial_bins - 1);
       ++part.pp_contacts[bin];
-      if (c.sliding) ++part.pp_sliding[bin];
+      part.pp_sliding[bin] += c.sliding;  // (not a branch: whether a contact slides is unpredictable)
     }
   }
+  part.friction_loss += friction_loss;
+  part.damping_loss += damping_loss;
+  part.elastic_energy += elastic_energy;
+  part.max_overlap = max_overlap;
 }
 
 // A bead against a plane turning with the vanes (a vane or the disc): the plane's normal n at the
@@ -258,29 +290,49 @@ void Simulation::release(WallContact& wc, ThreadPart& part) {
   wc = WallContact{};
 }
 
+// Only the beads within R of a vane's plane, on its pushing side, are looked at further; the
+// contacts that opened are those of the last evaluation's list that are not in this one.
 void Simulation::vane_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius;
   const int count = vane_.count;
+  const Vec3* __restrict x = beads_.position.data();
+  const char* __restrict left = left_.data();
   for (int v = 0; v < count; ++v) {
     const TurningFrame blade = vane_.blade(v, time_);
+    std::vector<int>& now = part.on_vane[v];
+    // The beads near the plane picked out first, without a branch (which would often be
+    // mispredicted: near and far beads alternate).
+    std::vector<int>& near = part.near_vane;
+    near.resize(static_cast<std::size_t>(last - first));
+    int* __restrict picked = near.data();
+    int near_count = 0;
     for (int k = first; k < last; ++k) {
+      const double distance = x[k].dot(blade.normal);
+      picked[near_count] = k;
+      near_count += (distance >= 0.0) & (distance < R) & !left[k];
+    }
+    for (int s = 0; s < near_count; ++s) {
+      const int k = picked[s];
+      const double distance = x[k].dot(blade.normal);
+      const Vec3 q(x[k].dot(blade.radial), distance, x[k].dot(blade.up));
+      if (!vane_.touches(q, R)) continue;
       WallContact& wc = wall_[static_cast<std::size_t>(k) * count + v];
-      const Vec3& x = beads_.position[k];
-      // The distance from the vane's plane first: most beads are not within R of it. (A bead that
-      // has left the vanes for good has no contact, and none to release.)
-      const double distance = x.dot(blade.normal);
-      const Vec3 q(x.dot(blade.radial), distance, x.dot(blade.up));
-      if (distance < 0.0 || distance >= R || left_[k] || !vane_.touches(q, R)) {
-        release(wc, part);
-        continue;
-      }
       wall_contact(k, blade, blade.normal, distance, wall_law_, wc, part.vane_work, part, "a vane");
       wc.point = Vec3(q.x(), 0.0, q.z());
-      if (v == 0) part.on_vane0.push_back(k);
+      now.push_back(k);
+    }
+    // Both lists are in increasing order: the beads of [first, last) in the last one and not in
+    // this one lost their contact.
+    const std::vector<int>& before = on_vane_[v];
+    auto b = std::lower_bound(before.begin(), before.end(), first);
+    const auto b_end = std::lower_bound(b, before.end(), last);
+    for (auto c = now.begin(); b != b_end; ++b) {
+      while (c != now.end() && *c < *b) ++c;
+      if (c == now.end() || *c != *b) release(wall_[static_cast<std::size_t>(*b) * count + v], part);
     }
   }
   for (int k = first; k < last; ++k)
-    if (!left_[k] && vane_.beyond(beads_.position[k])) {
+    if (!left[k] && vane_.beyond(x[k])) {
       left_[k] = 1;
       ++part.newly_left;
       for (int v = 0; v < count; ++v) release(wall_[static_cast<std::size_t>(k) * count + v], part);

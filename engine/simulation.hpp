@@ -65,7 +65,7 @@ class Simulation {
   const std::vector<char>& left_vane() const { return left_; }
   long long left_count() const { return left_count_; }  // beads that have left the vanes
   // The beads touching vane 0 at the last force evaluation, in increasing order.
-  const std::vector<int>& beads_on_vane0() const { return on_vane0_; }
+  const std::vector<int>& beads_on_vane0() const { return on_vane_[0]; }
   const StepTally& tally() const { return tally_; }
   const NeighbourList& neighbours() const { return neighbours_; }
   double max_overlap() const { return max_overlap_; }  // m, largest overlap seen so far
@@ -83,7 +83,10 @@ class Simulation {
     double vane_work, disc_work, friction_loss, damping_loss, elastic_energy, max_overlap;
     std::vector<long long> pp_contacts, pp_sliding;
     std::vector<Deferred> deferred;
-    std::vector<int> on_vane0;  // the range's beads touching vane 0
+    std::vector<std::vector<int>> on_vane;  // [vane]: the range's beads touching it
+    std::vector<int> touching_pairs;  // the listed pairs in contact (pair_forces' scratch)
+    std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
+    std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
     long long newly_left;
     int bad_bead;
     std::string bad_what;
@@ -110,7 +113,7 @@ class Simulation {
   std::vector<WallContact> disc_contact_;  // [bead]
   std::vector<char> left_;
   long long left_count_ = 0;
-  std::vector<int> on_vane0_;
+  std::vector<std::vector<int>> on_vane_;  // [vane]: the beads touching it, in increasing order
   NeighbourList neighbours_;
   ContactParams pair_law_, wall_law_, disc_law_;
   StepTally tally_;
