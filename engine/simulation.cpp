@@ -170,8 +170,9 @@ void Simulation::compute_forces() {
     if (parts_[r].bad_bead >= 0) blow_up(parts_[r].bad_bead, parts_[r].bad_what);
 }
 
-// In two passes: the listed pairs that touch are picked out first (a short loop over all of
-// them: most listed pairs do not touch), then their forces are computed.
+// In three loops: the listed pairs that touch are picked out first (a short loop over all of
+// them, without a branch: most listed pairs do not touch), then the touching pairs' geometry,
+// then their law and forces.
 void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, contact2 = 4.0 * R * R;
   const TurningFrame frame = vane_.frame(time_);
