@@ -137,6 +137,8 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   }
   // 3. The old list, ordered by bead i like the new one, is the contact history: kept aside.
   history_.swap(pairs_);
+  history_touching_.swap(touching_);
+  history_springs_.swap(springs_);
   history_start_.swap(pair_start_);
   if (history_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
@@ -177,16 +179,22 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   for (const auto& found : found_)
     for (const BeadPair& p : found) pairs_[fill_[p.i]++] = p;
   // 6. Carry the history of the pairs that were touching.
+  // (resize and fill, not assign: assign reallocates to the exact size whenever the list grows,
+  // and a growing pile would pay for fresh pages at almost every build)
+  touching_.resize(pairs_.size());
+  springs_.resize(pairs_.size());
+  std::fill(touching_.begin(), touching_.end(), 0);
+  std::fill(springs_.begin(), springs_.end(), Vec3::Zero());
   if (history_.empty()) return;
   const long pair_count = static_cast<long>(pairs_.size());
   in_parallel(threads_, [&](int t, int team) {
     const auto [begin, end] = share(pair_count, t, team);
     for (long q = begin; q < end; ++q) {
-      BeadPair& p = pairs_[q];
+      const BeadPair& p = pairs_[q];
       for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
-        if (history_[s].j == p.j && history_[s].touching) {
-          p.spring = history_[s].spring;
-          p.touching = true;
+        if (history_[s].j == p.j && history_touching_[s]) {
+          springs_[q] = history_springs_[s];
+          touching_[q] = 1;
           break;
         }
     }

@@ -2,7 +2,10 @@
 // Verlet list of bead pairs closer than 2R + skin, built from a hashed cell grid, rebuilt when two
 // beads together may have closed the skin since the last build (see update), so that the cost of a
 // step grows linearly with the number of beads. Each pair carries its contact history (the
-// tangential spring) from one build to the next.
+// tangential spring) from one build to the next. The history is kept apart from the pairs: the
+// force loop tests every listed pair at every step and needs only its two beads and whether it
+// touched (9 bytes a pair, against 40 with the spring beside them), the spring only for the few
+// that touch.
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -13,9 +16,7 @@
 namespace vanedem {
 
 struct BeadPair {
-  int i, j;              // i < j (the list holds each pair once, ordered by i)
-  Vec3 spring{0, 0, 0};  // m, accumulated tangential displacement, lab frame
-  bool touching = false;
+  int i, j;  // i < j (the list holds each pair once, ordered by i)
 };
 
 class NeighbourList {
@@ -26,6 +27,12 @@ class NeighbourList {
   bool update(const std::vector<Vec3>& positions, double time);  // time: s
   std::vector<BeadPair>& pairs() { return pairs_; }
   const std::vector<BeadPair>& pairs() const { return pairs_; }
+  // Listed pair q's contact history: whether it touched at the last force evaluation (0 or 1),
+  // and its tangential spring (m, accumulated tangential displacement, lab frame; zero when not).
+  std::vector<std::int32_t>& touching() { return touching_; }
+  const std::vector<std::int32_t>& touching() const { return touching_; }
+  std::vector<Vec3>& springs() { return springs_; }
+  const std::vector<Vec3>& springs() const { return springs_; }
   long long builds() const { return builds_; }
   // The pairs of bead i are pairs()[first_pair(i) .. first_pair(i + 1)).
   int first_pair(int i) const { return pair_start_[i]; }
@@ -37,11 +44,15 @@ class NeighbourList {
   double omega_;  // rad/s
   double built_time_ = 0.0;  // s, the time of the last build
   std::vector<BeadPair> pairs_;
+  std::vector<std::int32_t> touching_;  // [pair]
+  std::vector<Vec3> springs_;    // [pair], m
   std::vector<int> pair_start_;     // pairs_[pair_start_[i] .. pair_start_[i+1]) have bead i first
   std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build
   std::vector<int> fill_;                     // the counting sort's next place for each bead
   int threads_;
   std::vector<BeadPair> history_;   // the list before the last build, ordered by bead i
+  std::vector<std::int32_t> history_touching_;
+  std::vector<Vec3> history_springs_;
   std::vector<int> history_start_;  // history_[history_start_[i] .. history_start_[i+1])
   std::vector<Vec3> built_at_;
   // hashed cell grid

@@ -182,7 +182,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   const Vec3* __restrict w = predicted_spin_.data();
   Vec3* __restrict force = force_.data();
   Vec3* __restrict torque = torque_.data();
-  BeadPair* __restrict pairs = neighbours_.pairs().data();
+  const BeadPair* __restrict pairs = neighbours_.pairs().data();
+  std::int32_t* __restrict touched = neighbours_.touching().data();  // [pair]: touched at the last evaluation
+  Vec3* __restrict springs = neighbours_.springs().data();   // [pair]
   const int begin = neighbours_.first_pair(first), end = neighbours_.first_pair(last);
   std::vector<int>& touching = part.touching_pairs;
   touching.resize(static_cast<std::size_t>(end - begin));
@@ -190,14 +192,16 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   int count = 0;
   double released = 0.0;  // J, the energy of the springs of the contacts that opened
   for (int q = begin; q < end; ++q) {
-    BeadPair& pair = pairs[q];
-    const bool touches = (x[pair.i] - x[pair.j]).squaredNorm() < contact2;
+    const BeadPair pair = pairs[q];
+    const int touches = (x[pair.i] - x[pair.j]).squaredNorm() < contact2;
     picked[count] = q;
     count += touches;
-    if (!touches && pair.touching) {  // the contact opened: its spring's energy is released
-      released += 0.5 * d_.kt * pair.spring.squaredNorm();
-      pair.spring.setZero();
-      pair.touching = false;
+    // (one rarely taken branch on the contact having opened, not a branch on whether the pair
+    // touches, which is as unpredictable as the pairs' order is and stalls the loop's loads)
+    if (touched[q] > touches) {  // the contact opened: its spring's energy is released
+      released += 0.5 * d_.kt * springs[q].squaredNorm();
+      springs[q].setZero();
+      touched[q] = 0;
     }
   }
   // The touching pairs in two loops, each with a shorter chain of square roots and divisions per
@@ -208,8 +212,8 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   states.resize(static_cast<std::size_t>(count));
   ContactState* __restrict state = states.data();
   for (int s = 0; s < count; ++s) {
-    const BeadPair& pair = pairs[picked[s]];
-    const int i = pair.i, j = pair.j;
+    const int q = picked[s];
+    const int i = pairs[q].i, j = pairs[q].j;
     const Vec3 d = x[i] - x[j];
     const double r = std::sqrt(d.squaredNorm());
     const Vec3 n = d * (1.0 / r);
@@ -219,16 +223,16 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
       if (overlap > blow_up_overlap_) part.fail(i, "overlaps bead " + std::to_string(j));
     }
     const Vec3 u = v[i] - v[j] - R * (w[i] + w[j]).cross(n);
-    const Vec3 spring = pair.touching ? carry_spring_to_plane(pair.spring, n) : Vec3::Zero();
+    const Vec3 spring = touched[q] ? carry_spring_to_plane(springs[q], n) : Vec3::Zero();
     state[s] = {overlap, n, u, spring};
   }
   for (int s = 0; s < count; ++s) {
-    BeadPair& pair = pairs[picked[s]];
-    const int i = pair.i, j = pair.j;
+    const int q = picked[s];
+    const int i = pairs[q].i, j = pairs[q].j;
     const Vec3& n = state[s].normal;
     const ContactForce c = contact_force(pair_law_, state[s], d_.dt);
-    pair.spring = c.spring;
-    pair.touching = true;
+    springs[q] = c.spring;
+    touched[q] = 1;
     const Vec3 tau = -R * n.cross(c.force);
     force[i] += c.force;
     torque[i] += tau;

@@ -50,20 +50,23 @@ TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
   NeighbourList list(R, 0.4 * R);
   list.update(x, 0.0);
   ASSERT_EQ(list.pairs().size(), 1u);
-  list.pairs()[0].spring = Vec3(0, 1e-6, 0);
-  list.pairs()[0].touching = true;
+  list.springs()[0] = Vec3(0, 1e-6, 0);
+  list.touching()[0] = 1;
   x[2] = Vec3(2.5 * R, 0, 0);  // moves far: forces a rebuild that adds the pair (1, 2)
   ASSERT_TRUE(list.update(x, 0.0));
   ASSERT_EQ(list.pairs().size(), 2u);
-  for (const BeadPair& p : list.pairs()) {
+  ASSERT_EQ(list.touching().size(), 2u);
+  ASSERT_EQ(list.springs().size(), 2u);
+  for (std::size_t q = 0; q < 2; ++q) {
+    const BeadPair& p = list.pairs()[q];
     if (p.i == 0 && p.j == 1) {
-      EXPECT_TRUE(p.touching);
-      EXPECT_EQ(p.spring, Vec3(0, 1e-6, 0));
+      EXPECT_EQ(list.touching()[q], 1);
+      EXPECT_EQ(list.springs()[q], Vec3(0, 1e-6, 0));
     } else {
       EXPECT_EQ(p.i, 1);
       EXPECT_EQ(p.j, 2);
-      EXPECT_FALSE(p.touching);
-      EXPECT_EQ(p.spring, Vec3::Zero());
+      EXPECT_EQ(list.touching()[q], 0);
+      EXPECT_EQ(list.springs()[q], Vec3::Zero());
     }
   }
 }
