@@ -4,8 +4,10 @@
 // step grows linearly with the number of beads. Each pair carries its contact history (the
 // tangential spring) from one build to the next. The history is kept apart from the pairs: the
 // force loop tests every listed pair at every step and needs only its two beads and whether it
-// touched (9 bytes a pair, against 40 with the spring beside them), the spring only for the few
-// that touch.
+// touched (12 bytes a pair, against 40 with the spring beside them), the spring only for the few
+// that touch. The flag is an int32, not a char: a store through a char may alias anything, and
+// the compiler then reloads everything else in the force loop after it (the bench run took 1.86 s
+// with a char flag, 1.38 s with an int32).
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -44,8 +46,8 @@ class NeighbourList {
   double omega_;  // rad/s
   double built_time_ = 0.0;  // s, the time of the last build
   std::vector<BeadPair> pairs_;
-  std::vector<std::int32_t> touching_;  // [pair]
-  std::vector<Vec3> springs_;    // [pair], m
+  std::vector<std::int32_t> touching_;  // [pair], 0 or 1
+  std::vector<Vec3> springs_;           // [pair], m
   std::vector<int> pair_start_;     // pairs_[pair_start_[i] .. pair_start_[i+1]) have bead i first
   std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build
   std::vector<int> fill_;                     // the counting sort's next place for each bead
