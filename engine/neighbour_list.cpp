@@ -142,42 +142,59 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   history_start_.swap(pair_start_);
   if (history_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
-  //    so that each pair is found once (the cells shared out among the threads).
+  //    so that each pair is found once (the cells shared out among the threads). Every candidate
+  //    is written, and counted only if within the cutoff: no branch on it (about one candidate
+  //    in six is listed, in no order a branch predictor can follow). Room for all of a cell's
+  //    candidates is made before they are tried.
   const double cut2 = cutoff_ * cutoff_;
   const long slots = static_cast<long>(size);
-  for (auto& found : found_) found.clear();
+  found_count_.assign(threads_, 0);
   in_parallel(threads_, [&](int t, int team) {
     std::vector<BeadPair>& found = found_[t];
-    auto consider = [&](int a, int b) {
-      if ((positions[a] - positions[b]).squaredNorm() < cut2) found.push_back(BeadPair{std::min(a, b), std::max(a, b)});
-    };
+    std::size_t used = 0;
+    BeadPair* out = found.data();
     const auto [begin, end] = share(slots, t, team);
     for (long h = begin; h < end; ++h) {
       if (table_key_[h] == kEmpty) continue;
       const int s0 = table_start_[h], e0 = s0 + table_count_[h];
-      for (int a = s0; a < e0; ++a)
-        for (int b = a + 1; b < e0; ++b) consider(members_[a], members_[b]);
       const auto& c = cell_[members_[s0]];
+      int shell_start[13], shell_end[13], shell_cells = 0;
+      std::size_t candidates = static_cast<std::size_t>(e0 - s0) * (e0 - s0 - 1) / 2;
       for (const auto& d : kHalfShell) {
         const std::size_t h2 = slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
         if (table_key_[h2] == kEmpty) continue;
-        const int s1 = table_start_[h2], e1 = s1 + table_count_[h2];
-        for (int a = s0; a < e0; ++a)
-          for (int b = s1; b < e1; ++b) consider(members_[a], members_[b]);
+        shell_start[shell_cells] = table_start_[h2];
+        shell_end[shell_cells] = table_start_[h2] + table_count_[h2];
+        candidates += static_cast<std::size_t>(e0 - s0) * table_count_[h2];
+        ++shell_cells;
       }
+      if (used + candidates > found.size()) {
+        found.resize(std::max(used + candidates, 2 * found.size()));
+        out = found.data();
+      }
+      auto consider = [&](int a, int b) {
+        out[used] = BeadPair{std::min(a, b), std::max(a, b)};
+        used += (positions[a] - positions[b]).squaredNorm() < cut2;
+      };
+      for (int a = s0; a < e0; ++a)
+        for (int b = a + 1; b < e0; ++b) consider(members_[a], members_[b]);
+      for (int k = 0; k < shell_cells; ++k)
+        for (int a = s0; a < e0; ++a)
+          for (int b = shell_start[k]; b < shell_end[k]; ++b) consider(members_[a], members_[b]);
     }
+    found_count_[t] = used;
   });
   // 5. The pairs ordered by their bead i (a counting sort, stable): the force loop shares the
   //    beads out among its threads by ranges of i. (Done in parallel too, it gave nothing
   //    measurable at 150 000 beads on 2 threads.)
   pair_start_.assign(n + 1, 0);
-  for (const auto& found : found_)
-    for (const BeadPair& p : found) ++pair_start_[p.i + 1];
+  for (int t = 0; t < threads_; ++t)
+    for (std::size_t f = 0; f < found_count_[t]; ++f) ++pair_start_[found_[t][f].i + 1];
   for (int k = 0; k < n; ++k) pair_start_[k + 1] += pair_start_[k];
   pairs_.resize(pair_start_[n]);
   fill_.assign(pair_start_.begin(), pair_start_.end() - 1);
-  for (const auto& found : found_)
-    for (const BeadPair& p : found) pairs_[fill_[p.i]++] = p;
+  for (int t = 0; t < threads_; ++t)
+    for (std::size_t f = 0; f < found_count_[t]; ++f) pairs_[fill_[found_[t][f].i]++] = found_[t][f];
   // 6. Carry the history of the pairs that were touching.
   // (resize and fill, not assign: assign reallocates to the exact size whenever the list grows,
   // and a growing pile would pay for fresh pages at almost every build)

@@ -49,7 +49,8 @@ class NeighbourList {
   std::vector<std::int32_t> touching_;  // [pair], 0 or 1
   std::vector<Vec3> springs_;           // [pair], m
   std::vector<int> pair_start_;     // pairs_[pair_start_[i] .. pair_start_[i+1]) have bead i first
-  std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build
+  std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build: the first
+  std::vector<std::size_t> found_count_;      // found_count_[t] of found_[t] (the rest is room)
   std::vector<int> fill_;                     // the counting sort's next place for each bead
   int threads_;
   std::vector<BeadPair> history_;   // the list before the last build, ordered by bead i
