@@ -374,67 +374,76 @@ def scaling(args):
     os.makedirs(wd, exist_ok=True)
     base_box = np.array([33 * R, 23 * R, 26 * R])
     rows = []
+    sets = {}
     for n in counts:
         # x stays [0, 33 R]: a box longer along the vane would put beads at rest where the vane
         # already moves at several times the paper's 5 m/s (the first contacts would blow up);
         # the layer is made thicker (y) and taller (z), and the vane taller with it
         s = math.sqrt(n / 1500.0)
         box = base_box * np.array([1.0, s, s])
-        sets = [f"particles.count={n}", f"particles.box_max=[{box[0]!r},{box[1]!r},{box[2]!r}]",
-                f"vane.z_min={ZMIN * s!r}", f"vane.z_max={ZMAX * s!r}",
-                f"run.duration={args.scaling_duration}"]
-        times = {t: [] for t in thread_counts}
-        contacts = []
-        steps = None
-        for k in range(1, args.reps + 1):
-            # the thread counts alternate within each repetition (same packing), so that a change
-            # in the machine's load falls on all of them
+        sets[n] = (s, [f"particles.count={n}", f"particles.box_max=[{box[0]!r},{box[1]!r},{box[2]!r}]",
+                       f"vane.z_min={ZMIN * s!r}", f"vane.z_max={ZMAX * s!r}",
+                       f"run.duration={args.scaling_duration}"])
+    times = {(n, t): [] for n in counts for t in thread_counts}
+    contacts = {n: [] for n in counts}
+    steps = {}
+    for k in range(1, args.reps + 1):
+        # within each repetition every size and thread count runs once, one after the other (the
+        # thread counts on the same packing), so that a change in the machine's speed falls on
+        # all of them and the ratios below are of runs made side by side
+        for n in counts:
             for t in thread_counts:
                 out = os.path.join(wd, f"scaling_{n}_{k}_{t}.h5")
                 cmd = [args.vanedem, "run", os.path.join(HERE, "bench.toml")]
-                for x in sets + [f"particles.seed={k}"]:
+                for x in sets[n][1] + [f"particles.seed={k}"]:
                     cmd += ["--set", x]
                 cmd += ["-o", out, "--quiet", "--threads", str(t)]
                 # (--threads sets the team itself; OMP_NUM_THREADS=1 from env1() does not limit it)
                 run_cmd(cmd, os.path.join(wd, f"scaling_{n}_{k}_{t}.log"), wd,
                         args.cpu if t == 1 else None)
                 with h5py.File(out, "r") as f:
-                    times[t].append(float(f.attrs["wall_time"]))
-                    steps = int(f.attrs["steps"])
+                    times[n, t].append(float(f.attrs["wall_time"]))
+                    steps[n] = int(f.attrs["steps"])
                     nb = int(f.attrs["bead_count"])
                     revision = f"{f.attrs['engine_version']} ({f.attrs['source_revision']})"
                     # bead-bead contacts per bead and step (pp_contacts: sums over the steps)
                     if t == thread_counts[0]:
-                        contacts.append(float(f["series/pp_contacts"][:].sum()) / (nb * steps))
+                        contacts[n].append(float(f["series/pp_contacts"][:].sum()) / (nb * steps[n]))
                 if not args.keep:
                     os.remove(out)
-                print(f"N {n:7d} rep {k} threads {t}: loop {times[t][-1]:8.3f} s, {steps} steps, "
-                      f"{nb * steps / times[t][-1]:.3e} bead-steps/s", flush=True)
+                print(f"N {n:7d} rep {k} threads {t}: loop {times[n, t][-1]:8.3f} s, {steps[n]} steps, "
+                      f"{nb * steps[n] / times[n, t][-1]:.3e} bead-steps/s", flush=True)
+    n0 = counts[0]
+    for n in counts:
         for t in thread_counts:
-            med = statistics.median(times[t])
+            med = statistics.median(times[n, t])
             # speed-up: the median over the repetitions of the paired ratio (same packing, run
             # one after the other), steadier than a ratio of medians when the machine drifts
-            up = statistics.median(a / b for a, b in zip(times[thread_counts[0]], times[t]))
-            rows.append((n, s, steps, t, med, med / (n * steps), float(np.mean(contacts)), up))
-    base = {t: next(r[5] for r in rows if r[3] == t) for t in thread_counts}  # cost at the first N
+            up = statistics.median(a / b for a, b in zip(times[n, thread_counts[0]], times[n, t]))
+            # cost per bead-step relative to the first size, likewise paired by repetition
+            rel = statistics.median((a / (n * steps[n])) / (b / (n0 * steps[n0]))
+                                    for a, b in zip(times[n, t], times[n0, t]))
+            rows.append((n, sets[n][0], steps[n], t, med, med / (n * steps[n]), float(np.mean(contacts[n])), up, rel))
     print()
     print(f"vanedem {revision}")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(on {os.cpu_count()} cores)")
     print(f"{'beads':>7s} {'scale':>6s} {'steps':>6s} {'threads':>7s} {'median s':>9s} {'ns/bead-step':>13s} "
           f"{'bead-steps/s':>13s} {'cost / ' + str(counts[0]):>12s} {'speed-up':>9s} {'contacts/bead':>14s}")
-    for n, s, steps, t, med, c, z, up in rows:
-        print(f"{n:7d} {s:6.3f} {steps:6d} {t:7d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} "
-              f"{c / base[t]:12.2f} {up:9.2f} {z:14.3f}")
+    for n, s, nsteps, t, med, c, z, up, rel in rows:
+        print(f"{n:7d} {s:6.3f} {nsteps:6d} {t:7d} {med:9.3f} {c * 1e9:13.2f} {1 / c:13.3e} "
+              f"{rel:12.2f} {up:9.2f} {z:14.3f}")
     print("\n<!-- markdown table -->")
     print(f"| beads | y, z scale | steps | threads | median loop time (s) | ns per bead-step | "
           f"bead-steps/s | cost / {counts[0]} (same threads) | speed-up over {thread_counts[0]} thread | "
           f"bead-bead contacts per bead |")
     print("|---|---|---|---|---|---|---|---|---|---|")
-    for n, s, steps, t, med, c, z, up in rows:
-        print(f"| {n} | {s:.3f} | {steps} | {t} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
-              f"{c / base[t]:.2f} | {up:.2f} | {z:.2f} |")
-    print(f"(speed-up: median over the {args.reps} repetitions of the ratio of loop times, paired by packing)")
+    for n, s, nsteps, t, med, c, z, up, rel in rows:
+        print(f"| {n} | {s:.3f} | {nsteps} | {t} | {med:.2f} | {c * 1e9:.1f} | {1 / c:.3g} | "
+              f"{rel:.2f} | {up:.2f} | {z:.2f} |")
+    print(f"(cost / {n0} and speed-up: medians over the {args.reps} repetitions of the ratios of runs "
+          f"made side by side, the same repetition's; a repetition runs every size and thread count "
+          f"once)")
     return 0
 
 
