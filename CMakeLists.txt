@@ -45,6 +45,8 @@ add_library(vanedem_core STATIC
 target_include_directories(vanedem_core PUBLIC engine ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(vanedem_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES})
 target_compile_options(vanedem_core PRIVATE -Wall -Wextra)
+# `omp simd` loops (reductions whose order does not matter) vectorise with or without OpenMP.
+target_compile_options(vanedem_core PUBLIC -fopenmp-simd)
 if(VANEDEM_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(vanedem_core PUBLIC OpenMP::OpenMP_CXX)

@@ -35,7 +35,9 @@ inline void kick_predict_part(double* __restrict w, double* __restrict pw, const
   }
 }
 inline double kick_part(double* __restrict v, const double* __restrict f, double a, long begin, long end) {
-  double sum = 0.0;  // of squares
+  double sum = 0.0;  // of squares: only whether it is finite matters, so its order may change, and
+                     // the loop vectorises (without the pragma, one long chain of additions)
+#pragma omp simd reduction(+ : sum)
   for (long k = begin; k < end; ++k) {
     v[k] += a * f[k];
     sum += v[k] * v[k];
