@@ -195,25 +195,28 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   fill_.assign(pair_start_.begin(), pair_start_.end() - 1);
   for (int t = 0; t < threads_; ++t)
     for (std::size_t f = 0; f < found_count_[t]; ++f) pairs_[fill_[found_[t][f].i]++] = found_[t][f];
-  // 6. Carry the history of the pairs that were touching.
-  // (resize and fill, not assign: assign reallocates to the exact size whenever the list grows,
-  // and a growing pile would pay for fresh pages at almost every build)
+  // 6. Carry the history of the pairs that were touching; the others start untouched (written
+  //    here, in parallel, rather than filled beforehand in a serial pass).
   touching_.resize(pairs_.size());
   springs_.resize(pairs_.size());
-  std::fill(touching_.begin(), touching_.end(), 0);
-  std::fill(springs_.begin(), springs_.end(), Vec3::Zero());
-  if (history_.empty()) return;
+  const bool carry = !history_.empty();
   const long pair_count = static_cast<long>(pairs_.size());
   in_parallel(threads_, [&](int t, int team) {
     const auto [begin, end] = share(pair_count, t, team);
     for (long q = begin; q < end; ++q) {
-      const BeadPair& p = pairs_[q];
-      for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
-        if (history_[s].j == p.j && history_touching_[s]) {
-          springs_[q] = history_springs_[s];
-          touching_[q] = 1;
-          break;
-        }
+      std::int32_t touched = 0;
+      Vec3 spring = Vec3::Zero();
+      if (carry) {
+        const BeadPair& p = pairs_[q];
+        for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
+          if (history_[s].j == p.j && history_touching_[s]) {
+            spring = history_springs_[s];
+            touched = 1;
+            break;
+          }
+      }
+      touching_[q] = touched;
+      springs_[q] = spring;
     }
   });
 }
