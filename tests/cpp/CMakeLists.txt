@@ -6,6 +6,7 @@ set(VANEDEM_TESTS
   test_restitution
   test_rolling
   test_single_bead_vane
+  test_vane_contacts
   test_energy_ledger
   test_neighbour_list
   test_packing
