@@ -28,7 +28,8 @@ Scaling mode: vanedem only, at 1500, 15 000 and 150 000 beads: the same flow in 
 s = (N/1500)^(1/2) across the vane (y) and in height (z), x in [0, 33 R] as in the paper, the vane's
 z range scaled by s too, beads placed by vanedem itself (seeded); prints the cost per bead-step
 relative to 1500, and with --threads 1,2 the speed-up of vanedem's threads (`vanedem run
---threads N`) over one thread, on the same packings, the thread counts alternating.
+--threads N`) over one thread, on the same packings. Each repetition runs every size and thread
+count once, and both ratios are medians over the repetitions of ratios within one.
 
 Everything is written under --workdir (default /tmp/vanedem-bench); the last lines printed are a
 Markdown table for docs/performance.md.
