@@ -311,11 +311,22 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     near.resize(static_cast<std::size_t>(last - first));
     int* __restrict picked = near.data();
     int near_count = 0;
+    // The pass over vane 0 also picks the beads that have just left the vanes (released below).
+    const bool find_leaving = v == 0;
+    std::vector<int>& leaving = part.leaving;
+    if (find_leaving) leaving.resize(static_cast<std::size_t>(last - first));
+    int* __restrict gone = leaving.data();
+    int gone_count = 0;
     for (int k = first; k < last; ++k) {
       const double distance = x[k].dot(blade.normal);
       picked[near_count] = k;
       near_count += (distance >= 0.0) & (distance < R) & !left[k];
+      if (find_leaving) {
+        gone[gone_count] = k;
+        gone_count += !left[k] & vane_.beyond(x[k]);
+      }
     }
+    if (find_leaving) leaving.resize(static_cast<std::size_t>(gone_count));
     for (int s = 0; s < near_count; ++s) {
       const int k = picked[s];
       const double distance = x[k].dot(blade.normal);
@@ -336,12 +347,11 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
       if (c == now.end() || *c != *b) release(wall_[static_cast<std::size_t>(*b) * count + v], part);
     }
   }
-  for (int k = first; k < last; ++k)
-    if (!left[k] && vane_.beyond(x[k])) {
-      left_[k] = 1;
-      ++part.newly_left;
-      for (int v = 0; v < count; ++v) release(wall_[static_cast<std::size_t>(k) * count + v], part);
-    }
+  for (const int k : part.leaving) {  // beyond the vanes for good: their contacts let go
+    left_[k] = 1;
+    ++part.newly_left;
+    for (int v = 0; v < count; ++v) release(wall_[static_cast<std::size_t>(k) * count + v], part);
+  }
 }
 
 void Simulation::disc_forces(int first, int last, ThreadPart& part) {

@@ -86,6 +86,7 @@ class Simulation {
     std::vector<std::vector<int>> on_vane;  // [vane]: the range's beads touching it
     std::vector<int> touching_pairs;  // the listed pairs in contact (pair_forces' scratch)
     std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
+    std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch)
     std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
     long long newly_left;
     int bad_bead;

@@ -21,8 +21,9 @@ namespace {
 // Beads overlapping a still vane (the plane y = 0, normal +y), each by its own depth, sliding along
 // it and moving off it, so that the contacts open one after the other. They are
 // 0.01 m apart: no bead-bead contacts. Elastic contacts (e = 1: no dashpot, so N = Kn overlap > 0
-// while they touch) and friction high enough that none slides: the only friction loss is then
-// the energy of the springs let go, (1/2) Kt |spring|^2 each.
+// while they touch) and friction high enough that a contact slides only as it is about to open:
+// on the steps where none slides, the only friction loss is the energy of the springs let go,
+// (1/2) Kt |spring|^2 each.
 void check_contacts_open_one_by_one(int threads) {
   Params p = test_setup::quiet_params();
   p.restitution = 1.0;
