@@ -1,6 +1,7 @@
 #pragma once
 // Velocity Verlet, in kick-drift-kick form (as LAMMPS and LIGGGHTS); see Simulation::step for the
 // velocities the velocity-dependent forces see.
+#include <algorithm>
 #include <cmath>
 #include <vector>
 
@@ -16,22 +17,28 @@ inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullp
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 // The loops of the two half steps over elements [begin, end) of the flat arrays (distinct arrays:
-// __restrict lets them vectorise).
+// __restrict lets them vectorise; begin is a multiple of 3). The first half step's loops also
+// leave the force and torque accumulators at their starting values for the next force
+// evaluation (the weight, and zero), in the same pass that reads them.
 inline void kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
-                                    const double* __restrict f, double a, double dt, long begin, long end) {
-  for (long k = begin; k < end; ++k) {
-    const double dv = a * f[k];
-    v[k] += dv;
-    x[k] += dt * v[k];
-    pv[k] = v[k] + dv;
-  }
+                                    double* __restrict f, const double (&weight)[3], double a, double dt,
+                                    long begin, long end) {
+  for (long k = begin; k < end; k += 3)
+    for (int c = 0; c < 3; ++c) {
+      const double dv = a * f[k + c];
+      v[k + c] += dv;
+      x[k + c] += dt * v[k + c];
+      pv[k + c] = v[k + c] + dv;
+      f[k + c] = weight[c];
+    }
 }
-inline void kick_predict_part(double* __restrict w, double* __restrict pw, const double* __restrict t, double c,
+inline void kick_predict_part(double* __restrict w, double* __restrict pw, double* __restrict t, double c,
                               long begin, long end) {
   for (long k = begin; k < end; ++k) {
     const double dw = c * t[k];
     w[k] += dw;
     pw[k] = w[k] + dw;
+    t[k] = 0.0;
   }
 }
 inline double kick_part(double* __restrict v, const double* __restrict f, double a, long begin, long end) {
@@ -61,15 +68,18 @@ struct BeadRanges {
 };
 
 // The first half of a step, in one pass: v += h F/m, w += h torque/I (when rotations are free),
-// x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m.
+// x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m; then
+// F = weight (N) and torque = 0, the accumulators' start for the next force evaluation.
 inline void kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& predicted_spin,
-                               const std::vector<Vec3>& force, const std::vector<Vec3>& torque, double h,
+                               std::vector<Vec3>& force, std::vector<Vec3>& torque, const Vec3& weight, double h,
                                double dt, double mass, double inertia, bool rotations, const BeadRanges& ranges) {
   const double a = h / mass, c = h / inertia;
+  const double w3[3] = {weight.x(), weight.y(), weight.z()};
   ranges.run([&](long begin, long end, int) {
-    kick_drift_predict_part(flat(b.velocity), flat(b.position), flat(predicted_velocity), flat(force), a, dt,
+    kick_drift_predict_part(flat(b.velocity), flat(b.position), flat(predicted_velocity), flat(force), w3, a, dt,
                             begin, end);
     if (rotations) kick_predict_part(flat(b.spin), flat(predicted_spin), flat(torque), c, begin, end);
+    else std::fill(flat(torque) + begin, flat(torque) + end, 0.0);
   });
 }
 

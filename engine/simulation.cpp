@@ -35,7 +35,9 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
                      std::to_string(kMaxThreads) + " threads" +
                      (kMaxThreads == 1 ? " (it was built without OpenMP)" : ""));
   const std::size_t n = beads_.size();
-  force_.assign(n, Vec3::Zero());
+  // The force accumulators start at the weight (N) and zero; kick_drift_predict resets them so
+  // after each use.
+  force_.assign(n, d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]));
   torque_.assign(n, Vec3::Zero());
   wall_.assign(n * static_cast<std::size_t>(vane_.count), WallContact{});
   disc_contact_.assign(n, WallContact{});
@@ -67,10 +69,11 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
 
 void Simulation::step() {
   const double h = 0.5 * d_.dt;
+  const Vec3 force_start = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);  // N, the weight
   // The velocity-dependent forces (dashpot, tangential increment) see the velocities predicted
   // at the new time with the old forces, v + h F/m: the half-step velocity would lag by dt/2
   // and make the restitution err by O(dt) (1-2 % at dt = tc/50), the prediction by O(dt^2).
-  kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, h, d_.dt, d_.mass,
+  kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, force_start, h, d_.dt, d_.mass,
                      d_.inertia, p_.rotations, {range_start_, threads_});
   ++steps_;
   time_ = static_cast<double>(steps_) * d_.dt;
@@ -106,7 +109,6 @@ void Simulation::ThreadPart::fail(int bead, std::string what) {
 void Simulation::compute_forces() {
   neighbours_.update(beads_.position, time_);
   const int n = static_cast<int>(beads_.size());
-  const Vec3 weight = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);
   const int ranges = threads_;
   const long work = static_cast<long>(neighbours_.pairs().size()) + n;
   range_start_.assign(ranges + 1, n);
@@ -126,11 +128,7 @@ void Simulation::compute_forces() {
       ThreadPart& part = parts_[r];
       part.reset(max_overlap_);
       const int first = range_start_[r], last = range_start_[r + 1];
-      for (int k = first; k < last; ++k) {
-        force_[k] = weight;
-        torque_[k].setZero();
-      }
-      pair_forces(first, last, part);
+      pair_forces(first, last, part);  // (force_ and torque_ start at the weight and zero)
     }
 #pragma omp barrier
     for (int r = t; r < ranges; r += team) {
