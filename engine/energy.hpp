@@ -25,8 +25,7 @@ inline KineticEnergy kinetic_energy(const Simulation& sim) {
 // Power of gravity on the beads now, W: sum m g.v (read at every step: on the run's threads,
 // each summing a share of the beads).
 inline double gravity_power(const Simulation& sim) {
-  const auto& g = sim.params().g;
-  const Vec3 weight = sim.derived().mass * Vec3(g[0], g[1], g[2]);
+  const Vec3& weight = sim.weight();
   const auto& v = sim.beads().velocity;
   double sums[kMaxThreads] = {};
   in_parallel(sim.threads(), [&](int t, int team) {

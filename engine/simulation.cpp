@@ -21,6 +21,7 @@ constexpr double kBlowUpOverlap = 0.25;
 Simulation::Simulation(const Params& params, Beads beads, int threads)
     : p_(params),
       d_(derive(params)),
+      weight_(d_.mass * Vec3(params.g[0], params.g[1], params.g[2])),
       vane_{d_.omega, params.length, params.vane_z_min, params.vane_z_max,
             static_cast<int>(params.vane_count), params.pitch_deg * M_PI / 180.0,
             std::cos(params.pitch_deg * M_PI / 180.0)},
@@ -35,9 +36,9 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
                      std::to_string(kMaxThreads) + " threads" +
                      (kMaxThreads == 1 ? " (it was built without OpenMP)" : ""));
   const std::size_t n = beads_.size();
-  // The force accumulators start at the weight (N) and zero; kick_drift_predict resets them so
-  // after each use.
-  force_.assign(n, d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]));
+  // The force accumulators start at the weight and zero; kick_drift_predict resets them so after
+  // each use.
+  force_.assign(n, weight_);
   torque_.assign(n, Vec3::Zero());
   wall_.assign(n * static_cast<std::size_t>(vane_.count), WallContact{});
   disc_contact_.assign(n, WallContact{});
@@ -69,11 +70,10 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
 
 void Simulation::step() {
   const double h = 0.5 * d_.dt;
-  const Vec3 force_start = d_.mass * Vec3(p_.g[0], p_.g[1], p_.g[2]);  // N, the weight
   // The velocity-dependent forces (dashpot, tangential increment) see the velocities predicted
   // at the new time with the old forces, v + h F/m: the half-step velocity would lag by dt/2
   // and make the restitution err by O(dt) (1-2 % at dt = tc/50), the prediction by O(dt^2).
-  kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, force_start, h, d_.dt, d_.mass,
+  kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, weight_, h, d_.dt, d_.mass,
                      d_.inertia, p_.rotations, {range_start_, threads_});
   ++steps_;
   time_ = static_cast<double>(steps_) * d_.dt;

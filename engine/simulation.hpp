@@ -51,6 +51,7 @@ class Simulation {
   long long steps() const { return steps_; }
   const Params& params() const { return p_; }
   const Derived& derived() const { return d_; }
+  const Vec3& weight() const { return weight_; }  // N, one bead's m g
   const Vane& vane() const { return vane_; }
   const Disc& disc() const { return disc_; }
   const Beads& beads() const { return beads_; }
@@ -105,6 +106,7 @@ class Simulation {
 
   Params p_;
   Derived d_;
+  Vec3 weight_;  // N, one bead's m g: where the force accumulators start at each evaluation
   Vane vane_;
   Disc disc_;
   Beads beads_;
