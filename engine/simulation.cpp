@@ -184,9 +184,8 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   std::int32_t* __restrict touched = neighbours_.touching().data();  // [pair]: touched at the last evaluation
   Vec3* __restrict springs = neighbours_.springs().data();   // [pair]
   const int begin = neighbours_.first_pair(first), end = neighbours_.first_pair(last);
-  std::vector<int>& touching = part.touching_pairs;
-  touching.resize(static_cast<std::size_t>(end - begin));
-  int* __restrict picked = touching.data();
+  part.touching_pairs.resize(static_cast<std::size_t>(end - begin));
+  int* __restrict picked = part.touching_pairs.data();  // the listed pairs that touch now
   int count = 0;
   double released = 0.0;  // J, the energy of the springs of the contacts that opened
   for (int q = begin; q < end; ++q) {
