@@ -27,7 +27,6 @@ class NeighbourList {
   NeighbourList(double radius, double skin, double omega = 0.0, int threads = 1);
   // Rebuilds the list if needed; returns true if it did.
   bool update(const std::vector<Vec3>& positions, double time);  // time: s
-  std::vector<BeadPair>& pairs() { return pairs_; }
   const std::vector<BeadPair>& pairs() const { return pairs_; }
   // Listed pair q's contact history: whether it touched at the last force evaluation (0 or 1),
   // and its tangential spring (m, accumulated tangential displacement, lab frame; zero when not).
