@@ -87,7 +87,7 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time) {
 
 std::size_t NeighbourList::slot(std::uint64_t key) const {
   std::size_t h = hash_key(key) & mask_;
-  while (table_key_[h] != kEmpty && table_key_[h] != key) h = (h + 1) & mask_;
+  while (table_[h].key != kEmpty && table_[h].key != key) h = (h + 1) & mask_;
   return h;
 }
 
@@ -109,31 +109,32 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
                                                            static_cast<double>(-kCellOffset + 1),
                                                            static_cast<double>(kCellOffset - 2)));
   });
-  // 2. Beads grouped by cell (a counting sort through an open-addressing table of cells).
+  // 2. Beads grouped by cell (a counting sort through an open-addressing table of cells), and the
+  //    occupied cells listed in the order of their first bead.
   std::size_t size = 16;
   while (size < 2 * static_cast<std::size_t>(n) + 1) size <<= 1;
   mask_ = size - 1;
-  table_key_.assign(size, kEmpty);
-  table_start_.assign(size, 0);
-  table_count_.assign(size, 0);
+  table_.assign(size, Cell{kEmpty, 0, 0});
   bead_slot_.resize(n);
+  cells_in_order_.clear();
   for (int k = 0; k < n; ++k) {
     const std::uint64_t key = pack_cell(cell_[k][0], cell_[k][1], cell_[k][2]);
     const std::size_t h = slot(key);
-    table_key_[h] = key;
-    ++table_count_[h];
+    if (table_[h].key == kEmpty) cells_in_order_.push_back(h);
+    table_[h].key = key;
+    ++table_[h].count;
     bead_slot_[k] = h;
   }
   int start = 0;
-  for (std::size_t h = 0; h < size; ++h) {
-    table_start_[h] = start;
-    start += table_count_[h];
-    table_count_[h] = 0;
+  for (const std::size_t h : cells_in_order_) {
+    table_[h].start = start;
+    start += table_[h].count;
+    table_[h].count = 0;
   }
   members_.resize(n);
   for (int k = 0; k < n; ++k) {  // in bead order, so members of a cell are in increasing order
-    const std::size_t h = bead_slot_[k];
-    members_[table_start_[h] + table_count_[h]++] = k;
+    Cell& c = table_[bead_slot_[k]];
+    members_[c.start + c.count++] = k;
   }
   // 3. The old list, ordered by bead i like the new one, is the contact history: kept aside.
   history_.swap(pairs_);
@@ -142,30 +143,34 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   history_start_.swap(pair_start_);
   if (history_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
-  //    so that each pair is found once (the cells shared out among the threads). Every candidate
-  //    is written, and counted only if within the cutoff: no branch on it (about one candidate
-  //    in six is listed, in no order a branch predictor can follow). Room for all of a cell's
-  //    candidates is made before they are tried.
+  //    so that each pair is found once (the cells shared out among the threads). The cells are
+  //    taken in the order of their first bead, not in the table's: the beads are placed in
+  //    spatial (Morton) order, so that the cells visited one after the other are near each other,
+  //    and so are their beads in memory. (In the table's order, which a hash makes random, every
+  //    cell's beads and its neighbours' were cache misses: at 150 000 beads the build took 30 %
+  //    of the time, against 7 % at 1500.) Every candidate is written, and counted only if within
+  //    the cutoff: no branch on it (about one candidate in six is listed, in no order a branch
+  //    predictor can follow). Room for all of a cell's candidates is made before they are tried.
   const double cut2 = cutoff_ * cutoff_;
-  const long slots = static_cast<long>(size);
+  const long cells = static_cast<long>(cells_in_order_.size());
   found_count_.assign(threads_, 0);
   in_parallel(threads_, [&](int t, int team) {
     std::vector<BeadPair>& found = found_[t];
     std::size_t used = 0;
     BeadPair* out = found.data();
-    const auto [begin, end] = share(slots, t, team);
-    for (long h = begin; h < end; ++h) {
-      if (table_key_[h] == kEmpty) continue;
-      const int s0 = table_start_[h], e0 = s0 + table_count_[h];
+    const auto [begin, end] = share(cells, t, team);
+    for (long m = begin; m < end; ++m) {
+      const Cell& home = table_[cells_in_order_[m]];
+      const int s0 = home.start, e0 = s0 + home.count;
       const auto& c = cell_[members_[s0]];
       int shell_start[13], shell_end[13], shell_cells = 0;
       std::size_t candidates = static_cast<std::size_t>(e0 - s0) * (e0 - s0 - 1) / 2;
       for (const auto& d : kHalfShell) {
-        const std::size_t h2 = slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]));
-        if (table_key_[h2] == kEmpty) continue;
-        shell_start[shell_cells] = table_start_[h2];
-        shell_end[shell_cells] = table_start_[h2] + table_count_[h2];
-        candidates += static_cast<std::size_t>(e0 - s0) * table_count_[h2];
+        const Cell& other = table_[slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]))];
+        if (other.key == kEmpty) continue;
+        shell_start[shell_cells] = other.start;
+        shell_end[shell_cells] = other.start + other.count;
+        candidates += static_cast<std::size_t>(e0 - s0) * other.count;
         ++shell_cells;
       }
       if (used + candidates > found.size()) {
@@ -195,6 +200,14 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   fill_.assign(pair_start_.begin(), pair_start_.end() - 1);
   for (int t = 0; t < threads_; ++t)
     for (std::size_t f = 0; f < found_count_[t]; ++f) pairs_[fill_[found_[t][f].i]++] = found_[t][f];
+  //    Each bead's pairs are then ordered by their bead j, so that the list is ordered by (i, j)
+  //    whatever the order the cells were visited in (and the force sums with it).
+  in_parallel(threads_, [&](int t, int team) {
+    const auto [begin, end] = share(n, t, team);
+    for (long k = begin; k < end; ++k)
+      std::sort(pairs_.begin() + pair_start_[k], pairs_.begin() + pair_start_[k + 1],
+                [](const BeadPair& a, const BeadPair& b) { return a.j < b.j; });
+  });
   // 6. Carry the history of the pairs that were touching; the others start untouched (written
   //    here, in parallel, rather than filled beforehand in a serial pass).
   touching_.resize(pairs_.size());

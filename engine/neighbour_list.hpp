@@ -57,11 +57,16 @@ class NeighbourList {
   std::vector<Vec3> history_springs_;
   std::vector<int> history_start_;  // history_[history_start_[i] .. history_start_[i+1])
   std::vector<Vec3> built_at_;
-  // hashed cell grid
-  std::vector<std::array<std::int64_t, 3>> cell_;
-  std::vector<std::uint64_t> table_key_;
-  std::vector<int> table_start_, table_count_, members_;
-  std::vector<std::size_t> bead_slot_;
+  // hashed cell grid: an open-addressing table of the occupied cells, each with its beads
+  struct Cell {
+    std::uint64_t key;  // pack_cell of its indices, or empty
+    int start, count;   // its beads: members_[start .. start + count)
+  };
+  std::vector<std::array<std::int64_t, 3>> cell_;  // [bead]: its cell's indices
+  std::vector<Cell> table_;
+  std::vector<int> members_;
+  std::vector<std::size_t> bead_slot_;  // [bead]: its cell's slot
+  std::vector<std::size_t> cells_in_order_;  // the occupied slots, in the order of their first bead
   std::size_t mask_ = 0;
   long long builds_ = 0;
 };

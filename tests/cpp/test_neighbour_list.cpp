@@ -2,6 +2,7 @@
 // since the last build, as long as the list is updated.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 #include <set>
@@ -42,6 +43,33 @@ TEST(NeighbourList, HoldsEveryContactAsBeadsMove) {
   }
   EXPECT_GT(rebuilds, 1);
   EXPECT_LT(rebuilds, 200);
+}
+
+// At a build the list is exactly the pairs closer than the cutoff 2R + skin, each once, ordered
+// by (i, j), whatever the beads' order in space (here random, so that cells are visited in no
+// order the beads have) and however many threads build it; first_pair(i) points at bead i's.
+TEST(NeighbourList, ListsExactlyThePairsWithinTheCutoffOrderedByBeads) {
+  const double R = 0.003, skin = 0.8 * R;
+  std::mt19937 rng(3);
+  std::uniform_real_distribution<double> box(-0.04, 0.04);
+  std::vector<Vec3> x(1500);
+  for (auto& p : x) p = Vec3(box(rng), box(rng), 0.3 * box(rng));
+  std::vector<std::pair<int, int>> expected;  // in (i, j) order
+  for (int i = 0; i < static_cast<int>(x.size()); ++i)
+    for (int j = i + 1; j < static_cast<int>(x.size()); ++j)
+      if ((x[i] - x[j]).squaredNorm() < (2 * R + skin) * (2 * R + skin)) expected.push_back({i, j});
+  ASSERT_GT(expected.size(), 1000u);  // dense enough for a test of order
+  for (const int threads : {1, 2}) {
+    NeighbourList list(R, skin, 0.0, threads);
+    ASSERT_TRUE(list.update(x, 0.0));
+    std::vector<std::pair<int, int>> listed;
+    for (const auto& p : list.pairs()) listed.push_back({p.i, p.j});
+    EXPECT_EQ(listed, expected) << threads << " threads";
+    for (int i = 0; i <= static_cast<int>(x.size()); ++i) {
+      const auto first = std::lower_bound(expected.begin(), expected.end(), std::make_pair(i, 0));
+      ASSERT_EQ(list.first_pair(i), first - expected.begin()) << "bead " << i << ", " << threads << " threads";
+    }
+  }
 }
 
 TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
