@@ -136,12 +136,11 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
     Cell& c = table_[bead_slot_[k]];
     members_[c.start + c.count++] = k;
   }
-  // 3. The old list, ordered by bead i like the new one, is the contact history: kept aside.
+  // 3. The old list, ordered by (i, j) like the new one, is the contact history: kept aside.
   history_.swap(pairs_);
   history_touching_.swap(touching_);
   history_springs_.swap(springs_);
-  history_start_.swap(pair_start_);
-  if (history_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
+  if (pair_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
   //    so that each pair is found once (the cells shared out among the threads). The cells are
   //    taken in the order of their first bead, not in the table's: the beads are placed in
@@ -208,28 +207,30 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
       std::sort(pairs_.begin() + pair_start_[k], pairs_.begin() + pair_start_[k + 1],
                 [](const BeadPair& a, const BeadPair& b) { return a.j < b.j; });
   });
-  // 6. Carry the history of the pairs that were touching; the others start untouched (written
-  //    here, in parallel, rather than filled beforehand in a serial pass).
+  // 6. Every pair starts untouched; then the pairs of the old list that were touching (few: about
+  //    one in twenty) carry their history to the same pair in the new one, which is found in its
+  //    bead i's pairs (both lists are ordered by (i, j)). A pair touching at the last force
+  //    evaluation is still within the cutoff, unless a bead moved farther than the skin in one
+  //    step. Both loops are shared among the threads; each old pair has its own new pair, so the
+  //    second loop's writes never meet.
   touching_.resize(pairs_.size());
   springs_.resize(pairs_.size());
-  const bool carry = !history_.empty();
-  const long pair_count = static_cast<long>(pairs_.size());
+  const long pair_count = static_cast<long>(pairs_.size()), old_count = static_cast<long>(history_.size());
   in_parallel(threads_, [&](int t, int team) {
     const auto [begin, end] = share(pair_count, t, team);
-    for (long q = begin; q < end; ++q) {
-      std::int32_t touched = 0;
-      Vec3 spring = Vec3::Zero();
-      if (carry) {
-        const BeadPair& p = pairs_[q];
-        for (int s = history_start_[p.i], e = history_start_[p.i + 1]; s < e; ++s)
-          if (history_[s].j == p.j && history_touching_[s]) {
-            spring = history_springs_[s];
-            touched = 1;
-            break;
-          }
-      }
-      touching_[q] = touched;
-      springs_[q] = spring;
+    std::fill(touching_.begin() + begin, touching_.begin() + end, 0);
+    std::fill(springs_.begin() + begin, springs_.begin() + end, Vec3::Zero());
+#pragma omp barrier
+    const auto [old_begin, old_end] = share(old_count, t, team);
+    for (long s = old_begin; s < old_end; ++s) {
+      if (!history_touching_[s]) continue;
+      const BeadPair& old = history_[s];
+      for (int q = pair_start_[old.i], e = pair_start_[old.i + 1]; q < e && pairs_[q].j <= old.j; ++q)
+        if (pairs_[q].j == old.j) {
+          touching_[q] = 1;
+          springs_[q] = history_springs_[s];
+          break;
+        }
     }
   });
 }

@@ -18,7 +18,7 @@
 namespace vanedem {
 
 struct BeadPair {
-  int i, j;  // i < j (the list holds each pair once, ordered by i)
+  int i, j;  // i < j (the list holds each pair once, ordered by (i, j))
 };
 
 class NeighbourList {
@@ -52,10 +52,9 @@ class NeighbourList {
   std::vector<std::size_t> found_count_;      // found_count_[t] of found_[t] (the rest is room)
   std::vector<int> fill_;                     // the counting sort's next place for each bead
   int threads_;
-  std::vector<BeadPair> history_;   // the list before the last build, ordered by bead i
+  std::vector<BeadPair> history_;   // the list before the last build (ordered by (i, j) too)
   std::vector<std::int32_t> history_touching_;
   std::vector<Vec3> history_springs_;
-  std::vector<int> history_start_;  // history_[history_start_[i] .. history_start_[i+1])
   std::vector<Vec3> built_at_;
   // hashed cell grid: an open-addressing table of the occupied cells, each with its beads
   struct Cell {
