@@ -47,3 +47,23 @@ TEST(Packing, BeadsNumberedNearTheirNeighbours) {
   std::nth_element(step.begin(), step.begin() + step.size() / 2, step.end());
   EXPECT_LT(step[step.size() / 2], 4.0 * p.radius);
 }
+
+// A few beads in a box far larger than they need (3 m across, 1.25e8 cells of 2R): the placement
+// keeps its cells in a hash map instead of an array of every cell of the box, and still gives
+// whole beads in the box, none overlapping.
+TEST(Packing, FewBeadsInAHugeBox) {
+  Params p;
+  p.count = 300;
+  p.box_min = {-1.5, -1.5, -1.5};
+  p.box_max = {1.5, 1.5, 1.5};
+  const Beads b = random_packing(p);
+  ASSERT_EQ(b.size(), 300u);
+  const double R = p.radius;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    for (int a = 0; a < 3; ++a) {
+      EXPECT_GE(b.position[i][a], p.box_min[a] + R);
+      EXPECT_LE(b.position[i][a], p.box_max[a] - R);
+    }
+    for (std::size_t j = i + 1; j < b.size(); ++j) ASSERT_GE((b.position[i] - b.position[j]).norm(), 2 * R);
+  }
+}
