@@ -46,9 +46,9 @@ class Rng {
 // A grid of cells of side 2R holding bead indices, to find overlaps in O(1). Each cell's beads
 // are a list in the order they were added (find_near visits them in that order, which the
 // relaxation's result depends on). The cells are a dense array when the beads are known to lie
-// in a box of not too many cells (the random packing: an array index instead of a hash lookup,
-// a 150 000-bead run started after 18 s, now 6 s), else a hash map from the cell to its list (a bead file, whose
-// beads may lie anywhere). Both give the same cells, so the same order.
+// in a box of not too many cells (the random packing: an array index instead of a hash lookup;
+// a 150 000-bead run started after 18 s, now after 6 s), else a hash map from the cell to its
+// list (a bead file, whose beads may lie anywhere). Both give the same cells, so the same order.
 class OverlapGrid {
  public:
   explicit OverlapGrid(double radius) : r_(radius), inv_(1.0 / (2.0 * radius)) {}
