@@ -143,9 +143,9 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   if (pair_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
   //    so that each pair is found once (the cells shared out among the threads). The cells are
-  //    taken in the order of their first bead, not in the table's: the beads are placed in
-  //    spatial (Morton) order, so that the cells visited one after the other are near each other,
-  //    and so are their beads in memory. (In the table's order, which a hash makes random, every
+  //    taken in the order of their first bead, not in the table's: vanedem's packings number the
+  //    beads in spatial (Z-) order, so that the cells visited one after the other are near each
+  //    other, and so are their beads in memory. (In the table's order, which a hash makes random, every
   //    cell's beads and its neighbours' were cache misses: at 150 000 beads the build took 30 %
   //    of the time, against 7 % at 1500.) Every candidate is written, and counted only if within
   //    the cutoff: no branch on it (about one candidate in six is listed, in no order a branch
@@ -207,9 +207,9 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
       std::sort(pairs_.begin() + pair_start_[k], pairs_.begin() + pair_start_[k + 1],
                 [](const BeadPair& a, const BeadPair& b) { return a.j < b.j; });
   });
-  // 6. Every pair starts untouched; then the pairs of the old list that were touching (few: about
-  //    one in twenty) carry their history to the same pair in the new one, which is found in its
-  //    bead i's pairs (both lists are ordered by (i, j)). A pair touching at the last force
+  // 6. Every pair starts untouched; then the pairs of the old list that were touching (few: one
+  //    in 13 on the bench run) carry their history to the same pair in the new one, found among
+  //    its bead i's pairs (both lists are ordered by (i, j)). A pair touching at the last force
   //    evaluation is still within the cutoff, unless a bead moved farther than the skin in one
   //    step. Both loops are shared among the threads; each old pair has its own new pair, so the
   //    second loop's writes never meet.
