@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <vector>
 
 #include "packing.hpp"
@@ -48,22 +49,27 @@ TEST(Packing, BeadsNumberedNearTheirNeighbours) {
   EXPECT_LT(step[step.size() / 2], 4.0 * p.radius);
 }
 
-// A few beads in a box far larger than they need (3 m across, 1.25e8 cells of 2R): the placement
-// keeps its cells in a hash map instead of an array of every cell of the box, and still gives
-// whole beads in the box, none overlapping.
-TEST(Packing, FewBeadsInAHugeBox) {
+// Beads in a box of more than 8 cells of side 2R per bead (30 000 beads, 4.5 % of a 0.42 m cube:
+// 357 000 cells): the placement keeps its cells in a hash map instead of an array of every cell
+// of the box. Dense enough that about a third of the late tries land on a bead, so that a grid
+// which missed its neighbours would leave overlaps; checked by a sweep along x.
+TEST(Packing, SparseBoxHoldsWholeBeadsWithoutOverlap) {
   Params p;
-  p.count = 300;
-  p.box_min = {-1.5, -1.5, -1.5};
-  p.box_max = {1.5, 1.5, 1.5};
+  p.count = 30000;
+  const double side = std::cbrt(30000 * 4.0 / 3.0 * M_PI * std::pow(p.radius, 3) / 0.045);
+  p.box_min = {0.0, 0.0, 0.0};
+  p.box_max = {side, side, side};
   const Beads b = random_packing(p);
-  ASSERT_EQ(b.size(), 300u);
+  ASSERT_EQ(b.size(), 30000u);
   const double R = p.radius;
-  for (std::size_t i = 0; i < b.size(); ++i) {
+  std::vector<Vec3> x = b.position;
+  for (const Vec3& c : x)
     for (int a = 0; a < 3; ++a) {
-      EXPECT_GE(b.position[i][a], p.box_min[a] + R);
-      EXPECT_LE(b.position[i][a], p.box_max[a] - R);
+      ASSERT_GE(c[a], R);
+      ASSERT_LE(c[a], side - R);
     }
-    for (std::size_t j = i + 1; j < b.size(); ++j) ASSERT_GE((b.position[i] - b.position[j]).norm(), 2 * R);
-  }
+  std::sort(x.begin(), x.end(), [](const Vec3& u, const Vec3& v) { return u.x() < v.x(); });
+  for (std::size_t i = 0; i < x.size(); ++i)
+    for (std::size_t j = i + 1; j < x.size() && x[j].x() - x[i].x() < 2 * R; ++j)
+      ASSERT_GE((x[i] - x[j]).norm(), 2 * R) << "beads at " << x[i].transpose() << " and " << x[j].transpose();
 }
