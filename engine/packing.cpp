@@ -55,13 +55,14 @@ class OverlapGrid {
   // Dense when [lo, hi] spans at most `most_cells` cells; every bead added must lie in it.
   OverlapGrid(double radius, const Vec3& lo, const Vec3& hi, std::size_t most_cells) : OverlapGrid(radius) {
     const auto a = cell(lo), b = cell(hi);
-    std::size_t cells = 1;
+    std::size_t cells = 1;  // <= most_cells while dense_ (tested before multiplying: no overflow)
+    dense_ = true;
     for (int k = 0; k < 3; ++k) {
       low_[k] = a[k];
       extent_[k] = b[k] - a[k] + 1;
-      cells = extent_[k] > 0 && cells <= most_cells ? cells * static_cast<std::size_t>(extent_[k]) : most_cells + 1;
+      dense_ = dense_ && extent_[k] > 0 && static_cast<std::size_t>(extent_[k]) <= most_cells / cells;
+      if (dense_) cells *= static_cast<std::size_t>(extent_[k]);
     }
-    dense_ = cells <= most_cells;
     if (dense_) {
       head_.assign(cells, -1);
       tail_.assign(cells, -1);
