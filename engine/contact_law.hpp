@@ -1,16 +1,27 @@
 #pragma once
 // The contact law of the paper (Eq. 1, after Cundall and Strack 1979), one pure function used for
-// bead-bead and bead-vane contacts alike (SPEC §3):
+// bead-bead, bead-vane and bead-disc contacts alike (SPEC §3):
 //
 //   N = Kn dn + bn d(dn)/dt        linear spring and dashpot on the overlap dn
 //                                   (the paper's "- bn dn_dot" with dn_dot the normal relative
 //                                   velocity, positive when the surfaces separate)
-//   T = -min(Kt |dt|, mu N) dt/|dt> tangential spring on the accumulated tangential
+//   T = -min(Kt |dt|, mu N) dt/|dt| tangential spring on the accumulated tangential
 //                                   displacement dt, Coulomb-limited; at the limit dt is cut
 //                                   back to mu N / Kt. No tangential dashpot. N <= 0 gives T = 0.
 //
-// The caller carries the spring dt from the previous step into the current tangent plane (the
-// rotation of the contact plane); this function adds the increment u_t * dt_step.
+// Time discretisation (docs/time-step.md). The force is evaluated at the end of a step, t_{n+1},
+// where Velocity Verlet knows the positions exactly and the velocities at the half step:
+// - the dashpot sees the overlap rate at t_{n+1}, from the velocities predicted there
+//   (v_{n+1/2} + (dt/2) F_n/m, second order);
+// - the spring accumulates the slip of the contact point over the step, u_t(t_{n+1/2}) dt, the
+//   midpoint rule, so that a stuck contact's spring follows the beads' relative displacement to
+//   second order and the spring is not damped by the scheme (with the slip velocity at the end
+//   of the step, the spring would lead the displacement by (dt/2) u_t: a tangential dashpot
+//   Kt dt / 2 that the model does not have);
+// - a contact that begins or ends inside a step gets the impulse of the part of the step it
+//   lasts (partial_step.hpp).
+// The caller carries the spring from the previous step into the current tangent plane (the
+// rotation of the contact plane) and gives the slip; this function adds them.
 #include <algorithm>
 #include <cmath>
 
@@ -27,10 +38,13 @@ struct ContactParams {
 };
 
 struct ContactState {
-  double overlap;      // m, > 0
-  Vec3 normal;         // unit, from the other body towards this bead
-  Vec3 rel_velocity;   // m/s, velocity of this bead's contact point minus the other body's
-  Vec3 spring;         // m, accumulated tangential displacement, in the current tangent plane
+  double overlap;       // m, > 0
+  Vec3 normal;          // unit, from the other body towards this bead
+  double overlap_rate;  // m/s, d(overlap)/dt (> 0 approaching) at the evaluation
+  Vec3 slip;            // m, tangential displacement of this bead's contact point relative to the
+                        // other body's since the last evaluation, in the plane normal to `normal`
+  Vec3 spring;          // m, the accumulated tangential displacement of the last evaluation,
+                        // carried into the current tangent plane (zero for a new contact)
 };
 
 struct ContactForce {
@@ -39,37 +53,43 @@ struct ContactForce {
   double normal;          // N, signed N (after clamping)
   double tangential;      // N, |T|
   bool sliding;           // at the Coulomb limit
-  double friction_loss;   // J, energy lost by Coulomb sliding this step
-  double damping_loss;    // J, work of the dashpot this step
-  double elastic_energy;  // J, 1/2 Kn dn^2 + 1/2 Kt |dt|^2 after the step
+  double friction_loss;   // J, lost by Coulomb sliding since the last evaluation (see below)
+  double damping_force;   // N, the dashpot part of N, N - Kn dn
+  double damping_power;   // W, its power on the overlap rate given, (N - Kn dn) d(dn)/dt
+  double elastic_energy;  // J, 1/2 Kn dn^2 + 1/2 Kt |dt|^2 now
 };
 
-inline ContactForce contact_force(const ContactParams& p, const ContactState& c, double dt) {
+// The normal force, signed, clamped at 0 if the law says so.
+inline double normal_force(const ContactParams& p, double overlap, double overlap_rate) {
+  const double normal = p.kn * overlap + p.bn * overlap_rate;
+  return p.clamp_normal ? std::max(normal, 0.0) : normal;
+}
+
+inline ContactForce contact_force(const ContactParams& p, const ContactState& c) {
   ContactForce out;
   const Vec3& n = c.normal;
-  const double un = c.rel_velocity.dot(n);      // > 0: separating
-  const double overlap_rate = -un;              // d(dn)/dt
   const double spring_force = p.kn * c.overlap;
-  double normal = spring_force + p.bn * overlap_rate;
-  if (p.clamp_normal && normal < 0.0) normal = 0.0;
+  const double normal = normal_force(p, c.overlap, c.overlap_rate);
   out.normal = normal;
-  // Work done against the dashpot part of the normal force (a loss, >= 0 when unclamped).
-  out.damping_loss = (normal - spring_force) * overlap_rate * dt;
+  out.damping_force = normal - spring_force;
+  out.damping_power = out.damping_force * c.overlap_rate;
 
-  const Vec3 ut = c.rel_velocity - un * n;
-  const Vec3 trial = c.spring + ut * dt;
+  const Vec3 trial = c.spring + c.slip;
   const double trial_len = trial.norm();
   const double limit = p.mu * std::max(normal, 0.0);  // N, largest |T|
-  // At the limit the spring is cut back to mu N / Kt. The loss is Eq. 10's T x (increment of
-  // sliding displacement) = mu N (|trial| - |cut|); when N <= 0 the spring is let go and the
-  // energy it held is lost with it. (Written with selects rather than branches: whether a contact
-  // slides is unpredictable, and a mispredicted branch waits for the square root.)
+  // At the limit the spring is cut back to mu N / Kt (let go when N <= 0). (Written with selects
+  // rather than branches: whether a contact slides is unpredictable, and a mispredicted branch
+  // waits for the square root.)
   out.sliding = p.kt * trial_len > limit;
   const double cut_len = limit / p.kt;
   const double scale = out.sliding ? (trial_len > 0.0 ? cut_len / trial_len : 0.0) : 1.0;
   out.spring = trial * scale;
-  const double slide_loss = limit > 0.0 ? limit * (trial_len - cut_len) : 0.5 * p.kt * c.spring.squaredNorm();
-  out.friction_loss = out.sliding ? slide_loss : 0.0;
+  // The loss is the work of the tangential force on the slip minus the change of the spring's
+  // energy, with the force taken as the mean of its values at the two evaluations (the
+  // trapezoidal rule, as Velocity Verlet applies it): Kt (s_old + s_new)/2 . (trial - s_new).
+  // It is zero while the contact sticks (trial = s_new), mu N times the sliding displacement
+  // while it slides steadily, and the spring's whole energy when it is let go.
+  out.friction_loss = 0.5 * p.kt * (c.spring + out.spring).dot(trial - out.spring);
   out.tangential = out.sliding ? limit : p.kt * trial_len;  // |T| = Kt |spring|
   out.force = normal * n - p.kt * out.spring;
   out.elastic_energy = 0.5 * p.kn * c.overlap * c.overlap + 0.5 * p.kt * out.spring.squaredNorm();

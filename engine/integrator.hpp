@@ -1,5 +1,5 @@
 #pragma once
-// Velocity Verlet, in kick-drift-kick form (as LAMMPS and LIGGGHTS); see Simulation::step for the
+// Velocity Verlet, in kick-drift-kick form (as LAMMPS and LIGGGHTS); contact_law.hpp says which
 // velocities the velocity-dependent forces see.
 #include <algorithm>
 #include <cmath>
@@ -32,12 +32,9 @@ inline void kick_drift_predict_part(double* __restrict v, double* __restrict x, 
       f[k + c] = weight[c];
     }
 }
-inline void kick_predict_part(double* __restrict w, double* __restrict pw, double* __restrict t, double c,
-                              long begin, long end) {
+inline void kick_reset_part(double* __restrict w, double* __restrict t, double c, long begin, long end) {
   for (long k = begin; k < end; ++k) {
-    const double dw = c * t[k];
-    w[k] += dw;
-    pw[k] = w[k] + dw;
+    w[k] += c * t[k];
     t[k] = 0.0;
   }
 }
@@ -68,17 +65,19 @@ struct BeadRanges {
 };
 
 // The first half of a step, in one pass: v += h F/m, w += h torque/I (when rotations are free),
-// x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m; then
-// F = weight (N) and torque = 0, the accumulators' start for the next force evaluation.
-inline void kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& predicted_spin,
-                               std::vector<Vec3>& force, std::vector<Vec3>& torque, const Vec3& weight, double h,
-                               double dt, double mass, double inertia, bool rotations, const BeadRanges& ranges) {
+// x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m (the
+// dashpots' overlap rates, contact_law.hpp: only the normal relative velocity counts there, to
+// which the spins add nothing, so no spin is predicted); then F = weight (N) and torque = 0, the
+// accumulators' start for the next force evaluation.
+inline void kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& force,
+                               std::vector<Vec3>& torque, const Vec3& weight, double h, double dt, double mass,
+                               double inertia, bool rotations, const BeadRanges& ranges) {
   const double a = h / mass, c = h / inertia;
   const double w3[3] = {weight.x(), weight.y(), weight.z()};
   ranges.run([&](long begin, long end, int) {
     kick_drift_predict_part(flat(b.velocity), flat(b.position), flat(predicted_velocity), flat(force), w3, a, dt,
                             begin, end);
-    if (rotations) kick_predict_part(flat(b.spin), flat(predicted_spin), flat(torque), c, begin, end);
+    if (rotations) kick_reset_part(flat(b.spin), flat(torque), c, begin, end);
     else std::fill(flat(torque) + begin, flat(torque) + end, 0.0);
   });
 }

@@ -137,10 +137,10 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
     members_[c.start + c.count++] = k;
   }
   // 3. The old list, ordered by (i, j) like the new one, is the contact history: kept aside.
-  history_.swap(pairs_);
-  history_touching_.swap(touching_);
-  history_springs_.swap(springs_);
-  if (pair_start_.size() != static_cast<std::size_t>(n) + 1) history_.clear();  // another bead set
+  old_pairs_.swap(pairs_);
+  old_touching_.swap(touching_);
+  old_history_.swap(history_);
+  if (pair_start_.size() != static_cast<std::size_t>(n) + 1) old_pairs_.clear();  // another bead set
   // 4. Pairs within the cutoff, cell by cell: each occupied cell with itself and its half shell,
   //    so that each pair is found once (the cells shared out among the threads). The cells are
   //    taken in the order of their first bead, not in the table's: vanedem's packings number the
@@ -214,21 +214,21 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   //    step. Both loops are shared among the threads; each old pair has its own new pair, so the
   //    second loop's writes never meet.
   touching_.resize(pairs_.size());
-  springs_.resize(pairs_.size());
-  const long pair_count = static_cast<long>(pairs_.size()), old_count = static_cast<long>(history_.size());
+  history_.resize(pairs_.size());
+  const long pair_count = static_cast<long>(pairs_.size()), old_count = static_cast<long>(old_pairs_.size());
   in_parallel(threads_, [&](int t, int team) {
     const auto [begin, end] = share(pair_count, t, team);
     std::fill(touching_.begin() + begin, touching_.begin() + end, 0);
-    std::fill(springs_.begin() + begin, springs_.begin() + end, Vec3::Zero());
+    std::fill(history_.begin() + begin, history_.begin() + end, PairHistory{});
 #pragma omp barrier
     const auto [old_begin, old_end] = share(old_count, t, team);
     for (long s = old_begin; s < old_end; ++s) {
-      if (!history_touching_[s]) continue;
-      const BeadPair& old = history_[s];
+      if (!old_touching_[s]) continue;
+      const BeadPair& old = old_pairs_[s];
       for (int q = pair_start_[old.i], e = pair_start_[old.i + 1]; q < e && pairs_[q].j <= old.j; ++q)
         if (pairs_[q].j == old.j) {
           touching_[q] = 1;
-          springs_[q] = history_springs_[s];
+          history_[q] = old_history_[s];
           break;
         }
     }

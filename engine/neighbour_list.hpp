@@ -2,10 +2,9 @@
 // Verlet list of bead pairs closer than 2R + skin, built from a hashed cell grid, rebuilt when two
 // beads together may have closed the skin since the last build (see update), so that the cost of a
 // step grows linearly with the number of beads. Each pair carries its contact history (the
-// tangential spring) from one build to the next. The history is kept apart from the pairs: the
-// force loop tests every listed pair at every step and needs only its two beads and whether it
-// touched (12 bytes a pair, against 40 with the spring beside them), the spring only for the few
-// that touch. The flag is an int32, not a char: a store through a char may alias anything, and
+// tangential spring, ...) from one build to the next. The history is kept apart from the pairs:
+// the force loop tests every listed pair at every step and needs only its two beads and whether
+// it touched (12 bytes a pair), the history only for the few that touch. The flag is an int32, not a char: a store through a char may alias anything, and
 // the compiler then reloads everything else in the force loop after it (the bench run took 1.86 s
 // with a char flag, 1.38 s with an int32).
 #include <algorithm>
@@ -21,6 +20,16 @@ struct BeadPair {
   int i, j;  // i < j (the list holds each pair once, ordered by (i, j))
 };
 
+// A touching pair's contact history, from one force evaluation to the next: its tangential spring,
+// and its normal force and dashpot at the last evaluation (for the release's partial step,
+// partial_step.hpp, and the energy ledger, simulation.hpp).
+struct PairHistory {
+  Vec3 spring{0, 0, 0};        // m, accumulated tangential displacement, lab frame
+  double normal = 0.0;         // N, signed
+  double damping_force = 0.0;  // N
+  double damping_power = 0.0;  // W, on the predicted overlap rate
+};
+
 class NeighbourList {
  public:
   // omega: rad/s, the vanes' rate of turn about +z (see update); threads: of the build.
@@ -29,11 +38,11 @@ class NeighbourList {
   bool update(const std::vector<Vec3>& positions, double time);  // time: s
   const std::vector<BeadPair>& pairs() const { return pairs_; }
   // Listed pair q's contact history: whether it touched at the last force evaluation (0 or 1),
-  // and its tangential spring (m, accumulated tangential displacement, lab frame; zero when not).
+  // and what it held then (zero when it did not).
   std::vector<std::int32_t>& touching() { return touching_; }
   const std::vector<std::int32_t>& touching() const { return touching_; }
-  std::vector<Vec3>& springs() { return springs_; }
-  const std::vector<Vec3>& springs() const { return springs_; }
+  std::vector<PairHistory>& history() { return history_; }
+  const std::vector<PairHistory>& history() const { return history_; }
   long long builds() const { return builds_; }
   // The pairs of bead i are pairs()[first_pair(i) .. first_pair(i + 1)).
   int first_pair(int i) const { return pair_start_[i]; }
@@ -46,15 +55,15 @@ class NeighbourList {
   double built_time_ = 0.0;  // s, the time of the last build
   std::vector<BeadPair> pairs_;
   std::vector<std::int32_t> touching_;  // [pair], 0 or 1
-  std::vector<Vec3> springs_;           // [pair], m
+  std::vector<PairHistory> history_;    // [pair]
   std::vector<int> pair_start_;     // pairs_[pair_start_[i] .. pair_start_[i+1]) have bead i first
   std::vector<std::vector<BeadPair>> found_;  // pairs found by each thread of the build: the first
   std::vector<std::size_t> found_count_;      // found_count_[t] of found_[t] (the rest is room)
   std::vector<int> fill_;                     // the counting sort's next place for each bead
   int threads_;
-  std::vector<BeadPair> history_;   // the list before the last build (ordered by (i, j) too)
-  std::vector<std::int32_t> history_touching_;
-  std::vector<Vec3> history_springs_;
+  std::vector<BeadPair> old_pairs_;  // the list before the last build (ordered by (i, j) too)
+  std::vector<std::int32_t> old_touching_;
+  std::vector<PairHistory> old_history_;
   std::vector<Vec3> built_at_;
   // hashed cell grid: an open-addressing table of the occupied cells, each with its beads
   struct Cell {

@@ -1,7 +1,7 @@
 #pragma once
 // The probe (SPEC §4): a box fixed on the vane, x' in [x_p - w, x_p + w], z in [z_min, z_max],
-// touching the vane, where the bead-vane contacts give the effective friction (Eq. 7) and the
-// beads the sliding ratio (Eq. 8). An observer: it reads the simulation and changes nothing.
+// touching the vane, where the pressing bead-vane contacts give the effective friction (Eq. 7)
+// and the beads the sliding ratio (Eq. 8). An observer: it reads the simulation and changes nothing.
 #include <cmath>
 
 #include "simulation.hpp"
@@ -9,10 +9,16 @@
 namespace vanedem {
 
 struct ProbeReading {
+  // Over the pressing contacts (N > 0), the effective friction's (SPEC §4, Eq. 7)
   double sum_tangential = 0.0;  // N, sum of |T|
   double sum_normal = 0.0;      // N, sum of N
   Vec3 sum_tangential_vector{0, 0, 0};  // N, sum of the vectors T, vane-frame components
   long long contacts = 0;
+  // Over every contact in the probe, pulling ones (N <= 0, T = 0) too: the second series of SPEC §4
+  double sum_tangential_all = 0.0;  // N
+  double sum_normal_all = 0.0;      // N
+  long long contacts_all = 0;
+  // Over the beads touching the vane in the probe
   double sum_sliding_ratio = 0.0;  // sum over beads of Rs
   long long sliding_ratio_beads = 0;
 };
@@ -37,10 +43,15 @@ inline ProbeReading read_probe(const Simulation& sim) {
     if (!c.touching || std::fabs(c.point.x() - p.probe_x_center) > p.probe_half_width ||
         c.point.z() < p.probe_z_min || c.point.z() > p.probe_z_max)
       continue;
-    r.sum_tangential += c.tangential;
-    r.sum_normal += c.normal;
-    r.sum_tangential_vector += c.tangential_force;
-    ++r.contacts;
+    r.sum_tangential_all += c.tangential;
+    r.sum_normal_all += c.normal;
+    ++r.contacts_all;
+    if (c.normal > 0.0) {
+      r.sum_tangential += c.tangential;
+      r.sum_normal += c.normal;
+      r.sum_tangential_vector += c.tangential_force;
+      ++r.contacts;
+    }
     const Vec3& x = sim.beads().position[k];
     const Vec3 v_rel = sim.beads().velocity[k] - sim.vane().velocity_at(x);
     const double radial = v_rel.dot(frame.radial);

@@ -8,10 +8,29 @@ namespace {
 long long steps_per(double interval, double dt) {
   return std::max<long long>(1, std::llround(interval / dt));
 }
-const char* const kColumns[] = {"time",     "theta",         "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz",
-                                "probe_contacts", "probe_sliding_ratio", "E_trans", "E_rot",
-                                "E_elastic", "E_friction",   "E_damping",   "W_vane",
-                                "W_disc", "W_gravity", "x_mean",       "beads_on_vane", "beads_left"};
+// The columns of /series (docs/output-format.md), in the order write_row fills them.
+const char* const kColumns[] = {
+    "time", "theta",
+    "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts",
+    "probe_sum_T_all", "probe_sum_N_all", "probe_contacts_all", "probe_sliding_ratio",
+    "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping",
+    "E_elastic_bead", "E_elastic_vane", "E_elastic_disc",
+    "E_friction_bead", "E_friction_vane", "E_friction_disc",
+    "E_damping_bead", "E_damping_vane", "E_damping_disc",
+    "W_vane", "W_disc", "W_gravity", "x_mean", "beads_on_vane", "beads_left"};
+constexpr const char* kKindSuffix[kContactKinds] = {"_bead", "_vane", "_disc"};  // [ContactKind]
+
+void add(ProbeReading& sum, const ProbeReading& r) {
+  sum.sum_tangential += r.sum_tangential;
+  sum.sum_normal += r.sum_normal;
+  sum.sum_tangential_vector += r.sum_tangential_vector;
+  sum.contacts += r.contacts;
+  sum.sum_tangential_all += r.sum_tangential_all;
+  sum.sum_normal_all += r.sum_normal_all;
+  sum.contacts_all += r.contacts_all;
+  sum.sum_sliding_ratio += r.sum_sliding_ratio;
+  sum.sliding_ratio_beads += r.sliding_ratio_beads;
+}
 }  // namespace
 
 Recorder::Recorder(const Simulation& sim)
@@ -39,25 +58,25 @@ Recorder::Recorder(const Simulation& sim)
 void Recorder::observe(const Simulation& sim) {
   const StepTally& t = sim.tally();
   const double dt = sim.derived().dt;
-  vane_work_.add(t.vane_work);
-  disc_work_.add(t.disc_work);
+  for (int kind = 0; kind < kContactKinds; ++kind) {
+    const ContactEnergies& e = t.kind[kind];
+    KindLedger& l = ledger_[kind];
+    if (sim.steps() > 0) {  // the power of the evaluation before: half a kick for the first
+      l.damping_before += (l.damping_samples == 0 ? 0.5 : 1.0) * dt * e.damping_power_before;
+      ++l.damping_samples;
+    }
+    l.damping_last_half = 0.5 * dt * e.damping_power;
+    l.wall_power.add(e.wall_power * dt);
+    l.friction += e.friction;
+    l.damping += e.damping;
+    l.wall_work += e.wall_work;
+  }
   gravity_work_.add(gravity_power(sim) * dt);
-  friction_loss_.add(t.friction_loss);
-  damping_loss_.add(t.damping_loss);
 
   const ProbeReading probe = read_probe(sim);
   ++interval_steps_;
-  interval_T_ += probe.sum_tangential;
-  interval_N_ += probe.sum_normal;
-  interval_Tx_ += probe.sum_tangential_vector.x();
-  interval_Tz_ += probe.sum_tangential_vector.z();
-  interval_contacts_ += static_cast<double>(probe.contacts);
-  interval_rs_ += probe.sum_sliding_ratio;
-  interval_rs_beads_ += probe.sliding_ratio_beads;
-  total_T_ += probe.sum_tangential;
-  total_N_ += probe.sum_normal;
-  total_rs_ += probe.sum_sliding_ratio;
-  total_rs_beads_ += probe.sliding_ratio_beads;
+  add(interval_, probe);
+  add(total_, probe);
   for (std::size_t b = 0; b < bins_; ++b) {
     interval_pp_contacts_[b] += static_cast<double>(t.pp_contacts[b]);
     interval_pp_sliding_[b] += static_cast<double>(t.pp_sliding[b]);
@@ -99,7 +118,8 @@ void Recorder::finish(const Simulation& sim) {
 
 void Recorder::write_row(const Simulation& sim) {
   last_row_step_ = sim.steps();
-  auto& c = series_.columns;
+  // (at(), not []: a misspelt column is an error, not a new column)
+  auto put = [&](const std::string& name, double value) { series_.columns.at(name).push_back(value); };
   const double steps = static_cast<double>(interval_steps_);
   const KineticEnergy ke = kinetic_energy(sim);
   const TurningFrame frame = sim.vane().frame(sim.time());
@@ -109,35 +129,49 @@ void Recorder::write_row(const Simulation& sim) {
     x_sum += sim.beads().position[k].dot(frame.radial);
     on_vane += sim.touches_a_vane(k) ? 1 : 0;
   }
-  c["time"].push_back(sim.time());
-  c["theta"].push_back(sim.derived().omega * sim.time());
-  c["probe_sum_T"].push_back(interval_T_ / steps);
-  c["probe_sum_N"].push_back(interval_N_ / steps);
-  c["probe_sum_Tx"].push_back(interval_Tx_ / steps);
-  c["probe_sum_Tz"].push_back(interval_Tz_ / steps);
-  c["probe_contacts"].push_back(interval_contacts_ / steps);
-  c["probe_sliding_ratio"].push_back(interval_rs_beads_ > 0
-                                         ? interval_rs_ / static_cast<double>(interval_rs_beads_)
-                                         : std::numeric_limits<double>::quiet_NaN());
-  c["E_trans"].push_back(ke.translational);
-  c["E_rot"].push_back(ke.rotational);
-  c["E_elastic"].push_back(sim.tally().elastic_energy);
-  c["E_friction"].push_back(friction_loss_.value());
-  c["E_damping"].push_back(damping_loss_.value());
-  c["W_vane"].push_back(vane_work_.value());
-  c["W_disc"].push_back(disc_work_.value());
-  c["W_gravity"].push_back(gravity_work_.value());
-  c["x_mean"].push_back(x_sum / static_cast<double>(sim.beads().size()));
-  c["beads_on_vane"].push_back(static_cast<double>(on_vane));
-  c["beads_left"].push_back(static_cast<double>(beads_left_));
+  put("time", sim.time());
+  put("theta", sim.derived().omega * sim.time());
+  put("probe_sum_T", interval_.sum_tangential / steps);
+  put("probe_sum_N", interval_.sum_normal / steps);
+  put("probe_sum_Tx", interval_.sum_tangential_vector.x() / steps);
+  put("probe_sum_Tz", interval_.sum_tangential_vector.z() / steps);
+  put("probe_contacts", static_cast<double>(interval_.contacts) / steps);
+  put("probe_sum_T_all", interval_.sum_tangential_all / steps);
+  put("probe_sum_N_all", interval_.sum_normal_all / steps);
+  put("probe_contacts_all", static_cast<double>(interval_.contacts_all) / steps);
+  put("probe_sliding_ratio", interval_.sliding_ratio_beads > 0
+                                 ? interval_.sum_sliding_ratio / static_cast<double>(interval_.sliding_ratio_beads)
+                                 : std::numeric_limits<double>::quiet_NaN());
+  put("E_trans", ke.translational);
+  put("E_rot", ke.rotational);
+  double elastic = 0.0, friction = 0.0, damping = 0.0;
+  for (int kind = 0; kind < kContactKinds; ++kind) {
+    const KindLedger& l = ledger_[kind];
+    const double e = sim.tally().kind[kind].elastic, f = l.friction;
+    const double d = l.damping_before + l.damping_last_half + l.damping;
+    put(std::string("E_elastic") + kKindSuffix[kind], e);
+    put(std::string("E_friction") + kKindSuffix[kind], f);
+    put(std::string("E_damping") + kKindSuffix[kind], d);
+    elastic += e;
+    friction += f;
+    damping += d;
+  }
+  put("E_elastic", elastic);
+  put("E_friction", friction);
+  put("E_damping", damping);
+  put("W_vane", ledger_[kBeadVane].wall_power.value() + ledger_[kBeadVane].wall_work);
+  put("W_disc", ledger_[kBeadDisc].wall_power.value() + ledger_[kBeadDisc].wall_work);
+  put("W_gravity", gravity_work_.value());
+  put("x_mean", x_sum / static_cast<double>(sim.beads().size()));
+  put("beads_on_vane", static_cast<double>(on_vane));
+  put("beads_left", static_cast<double>(beads_left_));
   series_.pp_contacts.insert(series_.pp_contacts.end(), interval_pp_contacts_.begin(),
                              interval_pp_contacts_.end());
   series_.pp_sliding.insert(series_.pp_sliding.end(), interval_pp_sliding_.begin(),
                             interval_pp_sliding_.end());
   ++series_.rows;
   interval_steps_ = 0;
-  interval_T_ = interval_N_ = interval_Tx_ = interval_Tz_ = interval_contacts_ = interval_rs_ = 0.0;
-  interval_rs_beads_ = 0;
+  interval_ = ProbeReading{};
   std::fill(interval_pp_contacts_.begin(), interval_pp_contacts_.end(), 0.0);
   std::fill(interval_pp_sliding_.begin(), interval_pp_sliding_.end(), 0.0);
 }
@@ -161,12 +195,17 @@ void Recorder::write_snapshot(const Simulation& sim) {
 }
 
 double Recorder::mu_eff_mean() const {
-  return total_N_ > 0.0 ? total_T_ / total_N_ : std::numeric_limits<double>::quiet_NaN();
+  return total_.sum_normal > 0.0 ? total_.sum_tangential / total_.sum_normal : std::numeric_limits<double>::quiet_NaN();
+}
+
+double Recorder::mu_eff_all_mean() const {
+  return total_.sum_normal_all > 0.0 ? total_.sum_tangential_all / total_.sum_normal_all
+                                     : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Recorder::sliding_ratio_mean() const {
-  return total_rs_beads_ > 0 ? total_rs_ / static_cast<double>(total_rs_beads_)
-                             : std::numeric_limits<double>::quiet_NaN();
+  return total_.sliding_ratio_beads > 0 ? total_.sum_sliding_ratio / static_cast<double>(total_.sliding_ratio_beads)
+                                        : std::numeric_limits<double>::quiet_NaN();
 }
 
 }  // namespace vanedem

@@ -45,7 +45,8 @@ class Recorder {
   const Series& series() const { return series_; }
   const Snapshots& snapshots() const { return snapshots_; }
   const Exits& exits() const { return exits_; }
-  double mu_eff_mean() const;         // sum_steps sum|T| / sum_steps sum N
+  double mu_eff_mean() const;         // sum_steps sum|T| / sum_steps sum N, pressing contacts (SPEC §4)
+  double mu_eff_all_mean() const;     // the same over every contact in the probe
   double sliding_ratio_mean() const;  // mean over (step, bead) pairs in the probe
   long long beads_left() const { return beads_left_; }
 
@@ -59,15 +60,25 @@ class Recorder {
   void record_exits(const Simulation& sim);
   std::vector<char> was_left_;
   Exits exits_;
-  TrapezoidSum vane_work_, disc_work_, gravity_work_, friction_loss_, damping_loss_;
+  // The energy ledger's cumulated terms, per kind of contact (ContactKind): the powers
+  // integrated by the trapezoidal rule (as Velocity Verlet's kicks apply the forces, energy.hpp),
+  // the energies added as they come (StepTally).
+  struct KindLedger {
+    TrapezoidSum wall_power;  // J
+    // the dashpots' work (J): over the kicks before the last evaluation (their powers come one
+    // evaluation late, simulation.hpp), and the last one's half kick
+    double damping_before = 0, damping_last_half = 0;
+    long long damping_samples = 0;
+    double friction = 0, damping = 0, wall_work = 0;  // J
+  };
+  KindLedger ledger_[kContactKinds];
+  TrapezoidSum gravity_work_;
   // interval accumulators
   long long interval_steps_ = 0;
-  double interval_T_ = 0, interval_N_ = 0, interval_Tx_ = 0, interval_Tz_ = 0, interval_contacts_ = 0, interval_rs_ = 0;
-  long long interval_rs_beads_ = 0;
+  ProbeReading interval_;  // sums over the interval's steps
   std::vector<double> interval_pp_contacts_, interval_pp_sliding_;
   // run accumulators
-  double total_T_ = 0, total_N_ = 0, total_rs_ = 0;
-  long long total_rs_beads_ = 0;
+  ProbeReading total_;
   long long beads_left_ = 0;
   Series series_;
   Snapshots snapshots_;

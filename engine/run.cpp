@@ -77,6 +77,7 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   h5.attribute("end_time", sim.time());
   h5.attribute("end_reason", end_reason);
   h5.attribute("mu_eff_mean", rec.mu_eff_mean());
+  h5.attribute("mu_eff_all_mean", rec.mu_eff_all_mean());
   h5.attribute("sliding_ratio_mean", rec.sliding_ratio_mean());
   h5.attribute("max_overlap", sim.max_overlap());
   h5.attribute("neighbour_builds", sim.neighbours().builds());

@@ -140,7 +140,9 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   line(out, "max_overlap", number_or_missing(h5, "max_overlap"), "m");
   line(out, "bead_steps_per_second",
        steps && beads && wall && *wall > 0 ? fmt(*steps * *beads / *wall) : kMissing);
-  line(out, "mu_eff_mean", number_or_missing(h5, "mu_eff_mean"), "", "(Σ|T| / ΣN in the probe)");
+  line(out, "mu_eff_mean", number_or_missing(h5, "mu_eff_mean"), "", "(Σ|T| / ΣN in the probe, pressing contacts)");
+  if (h5.number("mu_eff_all_mean"))
+    line(out, "mu_eff_all_mean", number_or_missing(h5, "mu_eff_all_mean"), "", "(the same over all its contacts)");
   if (h5.has_object("/series/probe_sum_Tx")) {  // the net friction |Σ_t ΣT| / Σ_t ΣN, from the series
     const auto t = h5.read("/series/time");
     const auto tx = h5.read("/series/probe_sum_Tx"), tz = h5.read("/series/probe_sum_Tz"),

@@ -6,6 +6,7 @@
 
 #include "errors.hpp"
 #include "integrator.hpp"
+#include "partial_step.hpp"
 #include "threads.hpp"
 
 namespace vanedem {
@@ -46,7 +47,6 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
   if (!p_.rotations)
     for (auto& w : beads_.spin) w.setZero();
   predicted_velocity_ = beads_.velocity;
-  predicted_spin_ = beads_.spin;
   pair_law_ = {p_.kn, d_.kt, d_.bn_pair, p_.mu_bead, p_.clamp_normal};
   wall_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_wall, p_.clamp_normal};
   disc_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_disc, p_.clamp_normal};
@@ -70,24 +70,36 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
 
 void Simulation::step() {
   const double h = 0.5 * d_.dt;
-  // The velocity-dependent forces (dashpot, tangential increment) see the velocities predicted
-  // at the new time with the old forces, v + h F/m: the half-step velocity would lag by dt/2
-  // and make the restitution err by O(dt) (1-2 % at dt = tc/50), the prediction by O(dt^2).
-  kick_drift_predict(beads_, predicted_velocity_, predicted_spin_, force_, torque_, weight_, h, d_.dt, d_.mass,
-                     d_.inertia, p_.rotations, {range_start_, threads_});
+  kick_drift_predict(beads_, predicted_velocity_, force_, torque_, weight_, h, d_.dt, d_.mass, d_.inertia,
+                     p_.rotations, {range_start_, threads_});
   ++steps_;
   time_ = static_cast<double>(steps_) * d_.dt;
   compute_forces();
+  apply_impulses();
   const long bad = kick_and_check(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations, {range_start_, threads_});
   if (bad >= 0) blow_up(static_cast<int>(bad), "has a velocity or spin that is not finite");
 }
 
+// The partial steps' impulses (partial_step.hpp), with the closing half kick: in the order of the
+// ranges and, within one, of the contacts, so that the sums do not depend on timing.
+void Simulation::apply_impulses() {
+  const double inv_mass = 1.0 / d_.mass, inv_inertia = 1.0 / d_.inertia;
+  for (const ThreadPart& part : parts_)
+    for (const Impulse& j : part.impulses) {
+      beads_.velocity[j.bead] += inv_mass * j.linear;
+      if (p_.rotations) beads_.spin[j.bead] += inv_inertia * j.angular;
+    }
+}
+
 void Simulation::ThreadPart::reset(double overlap_so_far) {
-  vane_work = disc_work = friction_loss = damping_loss = elastic_energy = 0.0;
+  for (ContactEnergies& e : energy) e = ContactEnergies{};
   max_overlap = overlap_so_far;
   std::fill(pp_contacts.begin(), pp_contacts.end(), 0);
   std::fill(pp_sliding.begin(), pp_sliding.end(), 0);
   deferred.clear();
+  impulses.clear();
+  pair_onsets.clear();
+  onset_times.clear();
   for (auto& list : on_vane) list.clear();
   newly_left = 0;
   bad_bead = -1;
@@ -144,7 +156,7 @@ void Simulation::compute_forces() {
       if (disc_.enabled) disc_forces(first, last, part);
     }
   });
-  tally_.vane_work = tally_.disc_work = tally_.friction_loss = tally_.damping_loss = tally_.elastic_energy = 0.0;
+  for (ContactEnergies& e : tally_.kind) e = ContactEnergies{};
   std::fill(tally_.pp_contacts.begin(), tally_.pp_contacts.end(), 0);
   std::fill(tally_.pp_sliding.begin(), tally_.pp_sliding.end(), 0);
   for (auto& list : on_vane_) list.clear();
@@ -153,11 +165,17 @@ void Simulation::compute_forces() {
     for (std::size_t v = 0; v < on_vane_.size(); ++v)
       on_vane_[v].insert(on_vane_[v].end(), part.on_vane[v].begin(), part.on_vane[v].end());
     left_count_ += part.newly_left;
-    tally_.vane_work += part.vane_work;
-    tally_.disc_work += part.disc_work;
-    tally_.friction_loss += part.friction_loss;
-    tally_.damping_loss += part.damping_loss;
-    tally_.elastic_energy += part.elastic_energy;
+    for (int kind = 0; kind < kContactKinds; ++kind) {
+      ContactEnergies& e = tally_.kind[kind];
+      const ContactEnergies& pe = part.energy[kind];
+      e.friction += pe.friction;
+      e.damping_power += pe.damping_power;
+      e.damping_power_before += pe.damping_power_before;
+      e.damping += pe.damping;
+      e.elastic += pe.elastic;
+      e.wall_power += pe.wall_power;
+      e.wall_work += pe.wall_work;
+    }
     for (std::size_t b = 0; b < tally_.pp_contacts.size(); ++b) {
       tally_.pp_contacts[b] += part.pp_contacts[b];
       tally_.pp_sliding[b] += part.pp_sliding[b];
@@ -170,24 +188,31 @@ void Simulation::compute_forces() {
 
 // In three loops: the listed pairs that touch are picked out first (a short loop over all of
 // them, without a branch: most listed pairs do not touch), then the touching pairs' geometry,
-// then their law and forces.
+// then their law and forces; then the partial steps of the contacts that began in this step.
+//
+// The kinematics of a contact (contact_law.hpp): at the evaluation, time t, the positions are
+// x(t), the beads' velocities and spins those of the half step before, v(t - dt/2) (Velocity
+// Verlet's), and the predicted velocities vp ~ v(t). The dashpot sees the overlap rate from vp at
+// t; the spring the slip of the contact point at t - dt/2, with the line of centres of then,
+// n - (dt/2) dn/dt, dn/dt = (dv - (dv.n) n) / r (to second order, without a square root).
 void Simulation::pair_forces(int first, int last, ThreadPart& part) {
-  const double R = p_.radius, contact2 = 4.0 * R * R;
+  const double R = p_.radius, contact2 = 4.0 * R * R, dt = d_.dt, h = 0.5 * dt;
+  const bool initial = steps_ == 0;  // the state given at t = 0: its contacts were always on
   const TurningFrame frame = vane_.frame(time_);
   const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
   const Vec3* __restrict x = beads_.position.data();
-  const Vec3* __restrict v = predicted_velocity_.data();
-  const Vec3* __restrict w = predicted_spin_.data();
+  const Vec3* __restrict v = beads_.velocity.data();
+  const Vec3* __restrict w = beads_.spin.data();
+  const Vec3* __restrict vp = predicted_velocity_.data();
   Vec3* __restrict force = force_.data();
   Vec3* __restrict torque = torque_.data();
   const BeadPair* __restrict pairs = neighbours_.pairs().data();
   std::int32_t* __restrict touched = neighbours_.touching().data();  // [pair]: touched at the last evaluation
-  Vec3* __restrict springs = neighbours_.springs().data();   // [pair]
+  PairHistory* __restrict history = neighbours_.history().data();   // [pair]
   const int begin = neighbours_.first_pair(first), end = neighbours_.first_pair(last);
   part.touching_pairs.resize(static_cast<std::size_t>(end - begin));
   int* __restrict picked = part.touching_pairs.data();  // the listed pairs that touch now
   int count = 0;
-  double released = 0.0;  // J, the energy of the springs of the contacts that opened
   for (int q = begin; q < end; ++q) {
     const BeadPair pair = pairs[q];
     const int touches = (x[pair.i] - x[pair.j]).squaredNorm() < contact2;
@@ -195,16 +220,13 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     count += touches;
     // (one rarely taken branch on the contact having opened, not a branch on whether the pair
     // touches, which is as unpredictable as the pairs' order is and stalls the loop's loads)
-    if (touched[q] > touches) {  // the contact opened: its spring's energy is released
-      released += 0.5 * d_.kt * springs[q].squaredNorm();
-      springs[q].setZero();
-      touched[q] = 0;
-    }
+    if (touched[q] > touches) release_pair(q, part);
   }
   // The touching pairs in two loops, each with a shorter chain of square roots and divisions per
   // pair than the whole contact has, so that the processor overlaps several pairs: first the
   // contact's geometry and its spring carried into the new contact plane, then the contact law.
-  double friction_loss = released, damping_loss = 0.0, elastic_energy = 0.0, max_overlap = part.max_overlap;
+  double max_overlap = part.max_overlap, damping_power_before = 0.0;
+  ContactEnergies& energy = part.energy[kBeadBead];
   std::vector<ContactState>& states = part.pair_states;
   states.resize(static_cast<std::size_t>(count));
   ContactState* __restrict state = states.data();
@@ -219,16 +241,35 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
       max_overlap = overlap;
       if (overlap > blow_up_overlap_) part.fail(i, "overlaps bead " + std::to_string(j));
     }
-    const Vec3 u = v[i] - v[j] - R * (w[i] + w[j]).cross(n);
-    const Vec3 spring = touched[q] ? carry_spring_to_plane(springs[q], n) : Vec3::Zero();
-    state[s] = {overlap, n, u, spring};
+    const Vec3 dv = v[i] - v[j], dvp = vp[i] - vp[j];
+    const Vec3 turn = (dv - dv.dot(n) * n) * (1.0 / r);  // dn/dt
+    const Vec3 n_mid = n - h * turn;
+    const Vec3 u = dv - R * (w[i] + w[j]).cross(n_mid);
+    Vec3 slip_rate = u - u.dot(n_mid) * n_mid;
+    slip_rate -= slip_rate.dot(n) * n;
+    double in_contact = dt;  // s, the part of the step in contact
+    Vec3 spring = Vec3::Zero();
+    if (touched[q]) {
+      spring = carry_spring_to_plane(history[q].spring, n);
+      // the dashpot's power at the last evaluation, on the overlap rate of then: the velocities
+      // 2 v - vp, the line of centres n - dt dn/dt
+      damping_power_before += history[q].damping_force * -(2.0 * dv - dvp).dot(n - dt * turn);
+    } else if (initial) {
+      in_contact = 0.0;
+    } else {  // began touching in this step: where the gap, linear in time, closed
+      const double gap_before = std::sqrt((d - dt * dv).squaredNorm()) - 2.0 * R;
+      in_contact = gap_before > 0.0 ? dt * overlap / (gap_before + overlap) : dt;
+      part.pair_onsets.push_back(s);
+      part.onset_times.push_back(in_contact);
+    }
+    state[s] = {overlap, n, -dvp.dot(n), slip_rate * in_contact, spring};
   }
   for (int s = 0; s < count; ++s) {
     const int q = picked[s];
     const int i = pairs[q].i, j = pairs[q].j;
     const Vec3& n = state[s].normal;
-    const ContactForce c = contact_force(pair_law_, state[s], d_.dt);
-    springs[q] = c.spring;
+    const ContactForce c = contact_force(pair_law_, state[s]);
+    history[q] = {c.spring, c.normal, c.damping_force, c.damping_power};
     touched[q] = 1;
     const Vec3 tau = -R * n.cross(c.force);
     force[i] += c.force;
@@ -239,9 +280,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     } else {
       part.deferred.push_back({j, -c.force, tau});
     }
-    friction_loss += c.friction_loss;
-    damping_loss += c.damping_loss;
-    elastic_energy += c.elastic_energy;
+    energy.friction += c.friction_loss;
+    energy.damping_power += c.damping_power;
+    energy.elastic += c.elastic_energy;
     const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
     if (xc >= 0.0 && xc < p_.length) {
       const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), p_.radial_bins - 1);
@@ -249,58 +290,185 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
       part.pp_sliding[bin] += c.sliding;  // (not a branch: whether a contact slides is unpredictable)
     }
   }
-  part.friction_loss += friction_loss;
-  part.damping_loss += damping_loss;
-  part.elastic_energy += elastic_energy;
+  // The contacts that began in this step: at the instant they did, the force was the dashpot's
+  // alone, on the approach rate of the half step (the one before the contact acted).
+  for (std::size_t o = 0; o < part.pair_onsets.size(); ++o) {
+    const int s = part.pair_onsets[o];
+    const int q = picked[s];
+    const int i = pairs[q].i, j = pairs[q].j;
+    const Vec3& n = state[s].normal;
+    const PairHistory& now = history[q];
+    const double rate_at_onset = -(v[i] - v[j]).dot(n);
+    const double normal_at_onset = normal_force(pair_law_, 0.0, rate_at_onset);
+    const double in_contact = part.onset_times[o];
+    const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_onset * n),
+                                                 Vec3(now.normal * n - d_.kt * now.spring), h);
+    const Vec3 angular = -R * n.cross(impulse);
+    part.impulses.push_back({i, impulse, angular});
+    part.impulses.push_back({j, -impulse, angular});
+    energy.damping += partial_step_correction(in_contact, normal_at_onset * rate_at_onset, now.damping_power, h);
+  }
+  energy.damping_power_before += damping_power_before;
   part.max_overlap = max_overlap;
 }
 
-// A bead against a plane turning with the vanes (a vane or the disc): the plane's normal n at the
-// contact, the bead's distance d from it, the contact's record (spring in the plane's turning
-// frame, so that it turns with the plane: the paper's rotation matrix).
-void Simulation::wall_contact(std::size_t k, const TurningFrame& frame, const Vec3& n, double distance,
-                              const ContactParams& law, WallContact& wc, double& work, ThreadPart& part,
-                              const char* what) {
-  const double R = p_.radius;
+// Pair q was touching at the last evaluation and is not now: its overlap, linear in time, ended
+// `fraction` of the way through the step (the positions of then are x - dt v). The force of then,
+// F_m, was kicked for half a step; the impulse is that of the part of the step in contact, from
+// F_m to the dashpot's pull at zero overlap. The spring is let go: its energy, and the work its
+// force did on the slip until the contact ended, are lost by friction.
+void Simulation::release_pair(int q, ThreadPart& part) {
+  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt;
+  const BeadPair pair = neighbours_.pairs()[q];
+  const int i = pair.i, j = pair.j;
+  PairHistory& before = neighbours_.history()[q];
+  const Vec3 d = beads_.position[i] - beads_.position[j];
+  const Vec3 dv = beads_.velocity[i] - beads_.velocity[j];
+  const Vec3 dv_before = 2.0 * dv - (predicted_velocity_[i] - predicted_velocity_[j]);  // at the last evaluation
+  const Vec3 d_before = d - dt * dv;
+  const double r_before = std::sqrt(d_before.squaredNorm());
+  const Vec3 n = d_before * (1.0 / r_before);
+  const double overlap_before = 2.0 * R - r_before, gap = std::sqrt(d.squaredNorm()) - 2.0 * R;
+  const double in_contact = overlap_before > 0.0 ? dt * overlap_before / (overlap_before + gap) : 0.0;
+  const Vec3 tangential_before = -d_.kt * before.spring;
+  const double rate_at_release = -dv.dot(n);
+  const double normal_at_release = normal_force(pair_law_, 0.0, rate_at_release);
+  const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_release * n),
+                                               Vec3(before.normal * n + tangential_before), h);
+  const Vec3 angular = -R * n.cross(impulse);
+  part.impulses.push_back({i, impulse, angular});
+  part.impulses.push_back({j, -impulse, angular});
+  ContactEnergies& energy = part.energy[kBeadBead];
+  energy.damping_power_before += before.damping_force * -dv_before.dot(n);
+  energy.damping += partial_step_correction(in_contact, normal_at_release * rate_at_release, before.damping_power, h);
+  const Vec3 u = dv - R * (beads_.spin[i] + beads_.spin[j]).cross(n);
+  const Vec3 slip_rate = u - u.dot(n) * n;
+  energy.friction += 0.5 * d_.kt * before.spring.squaredNorm() - 0.5 * in_contact * tangential_before.dot(slip_rate);
+  before = PairHistory{};
+  neighbours_.touching()[q] = 0;
+}
+
+// A bead against a plane turning with the vanes (a vane or the disc), its record in the plane's
+// turning frame, so that the spring turns with the plane (the paper's rotation matrix). The
+// kinematics as for the pairs (pair_forces): the dashpot on the predicted velocity at t, the
+// slip at t - dt/2, with the plane and the contact point of then (the plane's normal turned back
+// by Omega dt/2 about z, to second order).
+void Simulation::wall_contact(int k, const WallPlane& plane, const ContactParams& law, ContactKind kind,
+                              WallContact& wc, ThreadPart& part, const char* what, double began_at,
+                              bool natural_onset) {
+  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt;
+  const Vec3& n = plane.normal;
+  const Vec3& x = beads_.position[k];
+  const Vec3& v = beads_.velocity[k];
+  const double distance = x.dot(n) - plane.offset;
   const double overlap = R - distance;
   if (overlap > part.max_overlap) {
     part.max_overlap = overlap;
-    if (overlap > blow_up_overlap_) part.fail(static_cast<int>(k), std::string("overlaps ") + what);
+    if (overlap > blow_up_overlap_) part.fail(k, std::string("overlaps ") + what);
   }
-  const Vec3& x = beads_.position[k];
-  const Vec3 contact = x - distance * n;  // lab frame, on the plane
-  const Vec3 wall_velocity = vane_.velocity_at(contact);
-  const Vec3 u = predicted_velocity_[k] - R * predicted_spin_[k].cross(n) - wall_velocity;
-  const Vec3 spring = wc.touching ? frame.to_lab(wc.spring) : Vec3::Zero();
-  const ContactForce c = contact_force(law, {overlap, n, u, spring}, d_.dt);
+  const Vec3 wall_velocity = vane_.velocity_at(x - distance * n);  // of the contact point, lab frame
+  const double rate = -(predicted_velocity_[k] - wall_velocity).dot(n);
+  const Vec3& n_mid = plane.normal_mid;
+  const Vec3 x_mid = x - h * v;
+  const Vec3 wall_velocity_mid = vane_.velocity_at(x_mid - (x_mid.dot(n_mid) - plane.offset) * n_mid);
+  const Vec3 u = v - R * beads_.spin[k].cross(n_mid) - wall_velocity_mid;
+  Vec3 slip_rate = u - u.dot(n_mid) * n_mid;
+  slip_rate -= slip_rate.dot(n) * n;
+  const bool onset = began_at >= 0.0;
+  const double in_contact = steps_ == 0 ? 0.0 : onset ? (1.0 - began_at) * dt : dt;
+  const Vec3 spring = wc.touching ? plane.frame.to_lab(wc.spring) : Vec3::Zero();
+  const ContactForce c = contact_force(law, {overlap, n, rate, slip_rate * in_contact, spring});
   force_[k] += c.force;
   torque_[k] += -R * n.cross(c.force);
-  work += c.force.dot(wall_velocity) * d_.dt;
-  part.friction_loss += c.friction_loss;
-  part.damping_loss += c.damping_loss;
-  part.elastic_energy += c.elastic_energy;
+  ContactEnergies& energy = part.energy[kind];
+  if (wc.touching) {  // the dashpot's power at the last evaluation, on the overlap rate of then
+    const Vec3 n_before = 2.0 * n_mid - n, x_before = x - dt * v;
+    const Vec3 wall_before = vane_.velocity_at(x_before - (x_before.dot(n_before) - plane.offset) * n_before);
+    energy.damping_power_before += wc.damping_force * -(2.0 * v - predicted_velocity_[k] - wall_before).dot(n_before);
+  }
+  energy.wall_power += c.force.dot(wall_velocity);
+  energy.friction += c.friction_loss;
+  energy.damping_power += c.damping_power;
+  energy.elastic += c.elastic_energy;
+  if (onset && steps_ > 0) {
+    // At the instant of a natural onset the force was the dashpot's alone, on the approach rate
+    // of the half step (before the contact acted); across an edge, the force was already on.
+    const double rate_at_onset = -(v - wall_velocity_mid).dot(n);
+    const double normal_at_onset = natural_onset ? normal_force(law, 0.0, rate_at_onset) : 0.0;
+    const Vec3 force_at_onset = natural_onset ? Vec3(normal_at_onset * n) : c.force;
+    const double power_at_onset = natural_onset ? normal_at_onset * rate_at_onset : c.damping_power;
+    const Vec3 impulse = partial_step_correction(in_contact, force_at_onset, c.force, h);
+    part.impulses.push_back({k, impulse, -R * n.cross(impulse)});
+    energy.damping += partial_step_correction(in_contact, power_at_onset, c.damping_power, h);
+    energy.wall_work += impulse.dot(wall_velocity);
+  }
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
-  wc.spring = frame.to_local(c.spring);
-  wc.tangential_force = -d_.kt * wc.spring;  // T = -Kt spring (contact_law.hpp)
+  wc.damping_force = c.damping_force;
+  wc.damping_power = c.damping_power;
+  wc.spring = plane.frame.to_local(c.spring);
+  wc.tangential_force = -law.kt * wc.spring;  // T = -Kt spring (contact_law.hpp)
 }
 
-void Simulation::release(WallContact& wc, ThreadPart& part) {
-  if (!wc.touching) return;
-  part.friction_loss += 0.5 * d_.kt * wc.spring.squaredNorm();
+// As release_pair, for a wall. A natural release (the overlap ended) ends on the dashpot's pull;
+// at an edge the force was on until the instant the bead crossed it, and the energy the springs
+// held then is lost: the normal spring's with the dashpots', the tangential one's by friction.
+void Simulation::release_wall(int k, const WallPlane& plane_before, const ContactParams& law, ContactKind kind,
+                              WallContact& wc, ThreadPart& part, double fraction, bool natural) {
+  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt, in_contact = fraction * dt;
+  const Vec3& n = plane_before.normal;
+  const Vec3& v = beads_.velocity[k];
+  const Vec3 x_before = beads_.position[k] - dt * v;
+  const double distance_before = x_before.dot(n) - plane_before.offset;
+  const Vec3 wall_before = vane_.velocity_at(x_before - distance_before * n);
+  const double rate_before = -(2.0 * v - predicted_velocity_[k] - wall_before).dot(n);  // at the last evaluation
+  const Vec3 x_mid = x_before + h * v;
+  const Vec3 wall_velocity = vane_.velocity_at(x_mid - (x_mid.dot(n) - plane_before.offset) * n);
+  const Vec3 tangential_before = plane_before.frame.to_lab(-law.kt * wc.spring);
+  const Vec3 force_before = wc.normal * n + tangential_before;
+  const Vec3 u = v - R * beads_.spin[k].cross(n) - wall_velocity;
+  const double rate = -u.dot(n);
+  const Vec3 slip_rate = u + rate * n;
+  const double normal_at_release = natural ? normal_force(law, 0.0, rate) : wc.normal;
+  const Vec3 force_at_release = natural ? Vec3(normal_at_release * n) : force_before;
+  const double power_at_release = natural ? normal_at_release * rate : wc.damping_power;
+  const Vec3 impulse = partial_step_correction(in_contact, force_at_release, force_before, h);
+  part.impulses.push_back({k, impulse, -R * n.cross(impulse)});
+  ContactEnergies& energy = part.energy[kind];
+  energy.damping_power_before += wc.damping_force * rate_before;
+  energy.damping += partial_step_correction(in_contact, power_at_release, wc.damping_power, h);
+  energy.wall_work += impulse.dot(wall_velocity);
+  const Vec3 tangential_at_release = natural ? Vec3::Zero() : tangential_before;
+  energy.friction += 0.5 * law.kt * wc.spring.squaredNorm() -
+                     0.5 * in_contact * (tangential_before + tangential_at_release).dot(slip_rate);
+  if (!natural) {  // the normal spring, cut at the edge
+    const double overlap = std::max(0.0, R - distance_before + in_contact * rate);
+    energy.damping += 0.5 * law.kn * overlap * overlap;
+  }
   wc = WallContact{};
 }
 
 // Only the beads within R of a vane's plane, on its pushing side, are looked at further; the
-// contacts that opened are those of the last evaluation's list that are not in this one.
+// contacts that opened are those of the last evaluation's list that are not in this one. A bead
+// beyond the vanes (Vane::beyond) has left them for good and touches none.
 void Simulation::vane_forces(int first, int last, ThreadPart& part) {
-  const double R = p_.radius;
+  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt;
+  const bool initial = steps_ == 0;
   const int count = vane_.count;
   const Vec3* __restrict x = beads_.position.data();
+  const Vec3* __restrict vel = beads_.velocity.data();
   const char* __restrict left = left_.data();
+  // Every condition of touching vane v at x (local position q): the rectangle's and staying on.
+  auto margins = [&](const Vec3& q, const Vec3& x_lab) {
+    const auto touch = vane_.touch_margins(q, R);
+    const auto stay = vane_.stay_margins(x_lab);
+    return std::array<double, 8>{touch[0], touch[1], touch[2], touch[3], touch[4], stay[0], stay[1], stay[2]};
+  };
   for (int v = 0; v < count; ++v) {
-    const TurningFrame blade = vane_.blade(v, time_);
+    const TurningFrame blade = vane_.blade(v, time_), blade_before = vane_.blade(v, time_ - dt);
+    const Vec3 turn_z(-blade.normal.y(), blade.normal.x(), 0.0);  // z x normal
+    const WallPlane plane{blade, blade.normal, blade.normal - h * vane_.omega * turn_z, 0.0};
     std::vector<int>& now = part.on_vane[v];
     // The beads near the plane picked out first, without a branch (which would often be
     // mispredicted: near and far beads alternate).
@@ -308,7 +476,7 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     near.resize(static_cast<std::size_t>(last - first));
     int* __restrict picked = near.data();
     int near_count = 0;
-    // The pass over vane 0 also picks the beads that have just left the vanes (released below).
+    // The pass over vane 0 also picks the beads that have just left the vanes.
     const bool find_leaving = v == 0;
     std::vector<int>& leaving = part.leaving;
     if (find_leaving) leaving.resize(static_cast<std::size_t>(last - first));
@@ -326,11 +494,15 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     if (find_leaving) leaving.resize(static_cast<std::size_t>(gone_count));
     for (int s = 0; s < near_count; ++s) {
       const int k = picked[s];
-      const double distance = x[k].dot(blade.normal);
-      const Vec3 q(x[k].dot(blade.radial), distance, x[k].dot(blade.up));
-      if (!vane_.touches(q, R)) continue;
+      const Vec3 q = blade.to_local(x[k]);
+      if (!vane_.touches(q, R) || vane_.beyond(x[k])) continue;
       WallContact& wc = wall_[static_cast<std::size_t>(k) * count + v];
-      wall_contact(k, blade, blade.normal, distance, wall_law_, wc, part.vane_work, part, "a vane");
+      Crossing onset{-1.0, 0};
+      if (!wc.touching && !initial) {
+        const Vec3 x_before = x[k] - dt * vel[k];
+        onset = began(margins(blade_before.to_local(x_before), x_before), margins(q, x[k]));
+      }
+      wall_contact(k, plane, wall_law_, kBeadVane, wc, part, "a vane", onset.fraction, onset.margin == 0);
       wc.point = Vec3(q.x(), 0.0, q.z());
       now.push_back(k);
     }
@@ -339,28 +511,44 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     const std::vector<int>& before = on_vane_[v];
     auto b = std::lower_bound(before.begin(), before.end(), first);
     const auto b_end = std::lower_bound(b, before.end(), last);
+    const Vec3 turn_z_before(-blade_before.normal.y(), blade_before.normal.x(), 0.0);
+    const WallPlane plane_before{blade_before, blade_before.normal,
+                                 blade_before.normal - h * vane_.omega * turn_z_before, 0.0};
     for (auto c = now.begin(); b != b_end; ++b) {
       while (c != now.end() && *c < *b) ++c;
-      if (c == now.end() || *c != *b) release(wall_[static_cast<std::size_t>(*b) * count + v], part);
+      if (c != now.end() && *c == *b) continue;
+      const int k = *b;
+      const Vec3 x_before = x[k] - dt * vel[k];
+      const Crossing end = ended(margins(blade_before.to_local(x_before), x_before), margins(blade.to_local(x[k]), x[k]));
+      release_wall(k, plane_before, wall_law_, kBeadVane, wall_[static_cast<std::size_t>(k) * count + v], part,
+                   end.fraction, end.margin == 0);
     }
   }
-  for (const int k : part.leaving) {  // beyond the vanes for good: their contacts let go
+  for (const int k : part.leaving) {  // beyond the vanes for good
     left_[k] = 1;
     ++part.newly_left;
-    for (int v = 0; v < count; ++v) release(wall_[static_cast<std::size_t>(k) * count + v], part);
   }
 }
 
 void Simulation::disc_forces(int first, int last, ThreadPart& part) {
-  const TurningFrame frame = vane_.frame(time_);
+  const double R = p_.radius, dt = d_.dt;
+  const bool initial = steps_ == 0;
+  const TurningFrame frame = vane_.frame(time_), frame_before = vane_.frame(time_ - dt);
+  const WallPlane plane{frame, frame.up, frame.up, disc_.z}, plane_before{frame_before, frame.up, frame.up, disc_.z};
   for (int k = first; k < last; ++k) {
     WallContact& wc = disc_contact_[k];
     const Vec3& x = beads_.position[k];
-    if (!disc_.touches(x, p_.radius)) {
-      release(wc, part);
+    const Vec3 x_before = x - dt * beads_.velocity[k];
+    if (!disc_.touches(x, R)) {
+      if (wc.touching) {
+        const Crossing end = ended(disc_.touch_margins(x_before, R), disc_.touch_margins(x, R));
+        release_wall(k, plane_before, disc_law_, kBeadDisc, wc, part, end.fraction, end.margin == 0);
+      }
       continue;
     }
-    wall_contact(k, frame, frame.up, x.z() - disc_.z, disc_law_, wc, part.disc_work, part, "the disc");
+    Crossing onset{-1.0, 0};
+    if (!wc.touching && !initial) onset = began(disc_.touch_margins(x_before, R), disc_.touch_margins(x, R));
+    wall_contact(k, plane, disc_law_, kBeadDisc, wc, part, "the disc", onset.fraction, onset.margin == 0);
     wc.point = frame.to_local(x);
   }
 }

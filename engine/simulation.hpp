@@ -18,22 +18,49 @@ struct WallContact {
   bool touching = false;
   double normal = 0.0;      // N, signed normal force
   double tangential = 0.0;  // N, |T|
+  double damping_force = 0.0;  // N, the dashpot's part of the normal force
+  double damping_power = 0.0;  // W, its power on the predicted overlap rate
   Vec3 tangential_force{0, 0, 0};  // N, T in the components of the plane's turning frame
   Vec3 spring{0, 0, 0};     // m, tangential spring in the components of the plane's turning frame
   Vec3 point{0, 0, 0};      // m, contact point in that frame (for a vane: x' along it, 0, z' up it)
 };
 
-// What one force evaluation produced besides the forces (energies in J).
+// The kinds of contact, for the energy ledger.
+enum ContactKind : int { kBeadBead = 0, kBeadVane = 1, kBeadDisc = 2 };
+inline constexpr int kContactKinds = 3;
+
+// What the contacts of one kind did at one force evaluation, for the energy ledger (SPEC §4).
+// Powers (W) are values at an evaluation, which the ledger integrates in time by the
+// trapezoidal rule (as Velocity Verlet's kicks apply the forces); energies (J) are whole amounts,
+// added as they are.
+//
+// The dashpots' loss is the work of their forces on the overlap rates the beads really had at the
+// evaluation: the velocities at t, v(t) = 2 v(t + dt/2) - vp(t + dt), are known only at the next
+// evaluation, so that the power of one evaluation is given at the next (damping_power_before).
+// The power on the predicted overlap rate (damping_power, off by O(dt^2) of a collision's energy
+// at every step, a second-order error with a large constant) serves only the half kick since the
+// last evaluation.
+struct ContactEnergies {
+  double friction = 0.0;       // J: Coulomb sliding since the last evaluation, and the energy of
+                               // the springs let go when contacts opened
+  double damping_power = 0.0;  // W: the dashpots' power now, on the predicted overlap rates
+  double damping_power_before = 0.0;  // W: the dashpots' power at the last evaluation, on the
+                                      // overlap rates of then
+  double damping = 0.0;        // J: the dashpots' work of the partial steps of contacts that began
+                               // or ended (partial_step.hpp), and the normal spring's energy of
+                               // contacts cut by a wall's edge
+  double elastic = 0.0;        // J: held in the springs now
+  double wall_power = 0.0;     // W: power of the walls (vanes, disc) on the beads, F.(Omega x r_c), now
+  double wall_work = 0.0;      // J: the walls' work of the partial steps
+};
+
+// What one force evaluation produced besides the forces.
 struct StepTally {
-  double vane_work = 0.0;      // work of the vanes on the beads over this step, F.(Omega x r_c) dt
-  double disc_work = 0.0;      // work of the disc on the beads over this step
-  double friction_loss = 0.0;  // Coulomb sliding loss over this step
-  double damping_loss = 0.0;   // normal dashpot loss over this step
-  double elastic_energy = 0.0; // stored in all contacts now
+  ContactEnergies kind[kContactKinds];  // [ContactKind]
   std::vector<long long> pp_contacts, pp_sliding;  // bead-bead contacts per radial bin, and sliding ones
 };
 
-// The run blew up: NaN, or an overlap over 5 % of R.
+// The run blew up: NaN, or an overlap over kBlowUpOverlap of R (simulation.cpp).
 class BlowUp : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -80,28 +107,55 @@ class Simulation {
     int bead;
     Vec3 force, torque;
   };
+  // A contact's correction for the part of a step it lasted (partial_step.hpp): an impulse (N s)
+  // and an angular impulse (N m s) on a bead, added to its velocity and spin with the step's
+  // closing half kick.
+  struct Impulse {
+    int bead;
+    Vec3 linear, angular;
+  };
   struct ThreadPart {
-    double vane_work, disc_work, friction_loss, damping_loss, elastic_energy, max_overlap;
+    ContactEnergies energy[kContactKinds];
+    double max_overlap;
     std::vector<long long> pp_contacts, pp_sliding;
     std::vector<Deferred> deferred;
+    std::vector<Impulse> impulses;
     std::vector<std::vector<int>> on_vane;  // [vane]: the range's beads touching it
     std::vector<int> touching_pairs;  // the listed pairs in contact (pair_forces' scratch)
     std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
     std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch)
     std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
+    std::vector<int> pair_onsets;  // the touching pairs (index into pair_states) that began touching
+    std::vector<double> onset_times;  // s, and the part of the step they were in contact
     long long newly_left;
     int bad_bead;
     std::string bad_what;
     void reset(double overlap_so_far);
     void fail(int bead, std::string what);
   };
+  // A plane turning with the vanes (a vane or the disc) at the evaluation: its frame, normal and
+  // offset (a bead at x is x.normal - offset from it), and its normal half a step before.
+  struct WallPlane {
+    const TurningFrame& frame;
+    Vec3 normal, normal_mid;
+    double offset;  // m
+  };
   void compute_forces();
   void pair_forces(int first, int last, ThreadPart& part);  // the pairs of beads [first, last)
+  void release_pair(int q, ThreadPart& part);  // listed pair q stopped touching in this step
   void vane_forces(int first, int last, ThreadPart& part);
   void disc_forces(int first, int last, ThreadPart& part);
-  void wall_contact(std::size_t k, const TurningFrame& frame, const Vec3& n, double distance,
-                    const ContactParams& law, WallContact& wc, double& work, ThreadPart& part, const char* what);
-  void release(WallContact& wc, ThreadPart& part);  // the contact opened: its spring's energy is lost
+  // Bead k touches the plane now. began_at: for a contact that began in this step, the part of
+  // the step before it did (0 to 1), and natural_onset: it began where the overlap did, not at
+  // an edge; began_at < 0 for a contact that was on at the last evaluation too.
+  void wall_contact(int k, const WallPlane& plane, const ContactParams& law, ContactKind kind, WallContact& wc,
+                    ThreadPart& part, const char* what, double began_at, bool natural_onset);
+  // Bead k's contact with the plane, on at the last evaluation (plane_before: the plane then),
+  // ended in this step, `fraction` of the way through it; natural: where the overlap ended, not
+  // at an edge.
+  void release_wall(int k, const WallPlane& plane_before, const ContactParams& law, ContactKind kind,
+                    WallContact& wc, ThreadPart& part, double fraction, bool natural);
+  void apply_impulses();
   [[noreturn]] void blow_up(int bead, const std::string& what) const;
 
   Params p_;
@@ -111,7 +165,7 @@ class Simulation {
   Disc disc_;
   Beads beads_;
   std::vector<Vec3> force_, torque_;
-  std::vector<Vec3> predicted_velocity_, predicted_spin_;  // at the time of the force evaluation
+  std::vector<Vec3> predicted_velocity_;  // at the time of the force evaluation (integrator.hpp)
   std::vector<WallContact> wall_;          // [bead * vane count + vane]
   std::vector<WallContact> disc_contact_;  // [bead]
   std::vector<char> left_;

@@ -5,6 +5,7 @@
 // ahead of vane 0 and may be pitched: its plane turned by `pitch` about its radial axis, so that its
 // normal is cos(pitch) y' + sin(pitch) z. In its own plane a vane spans x' in [0, Lp] and, along
 // its in-plane "up" direction, [z_min, z_max]. Geometry only: the physics is in contact_law.hpp.
+#include <array>
 #include <cmath>
 
 #include "vec3.hpp"
@@ -48,11 +49,24 @@ struct Vane {
     return q.y() >= 0.0 && q.y() < r && q.x() >= 0.0 && q.x() <= length && q.z() >= z_min &&
            q.z() <= z_max;
   }
+  // How far inside each condition of touches() the bead is (m, all >= 0 while it touches; the
+  // first is the overlap r - q.y), for the instant a contact began or ended (partial_step.hpp).
+  // The pushing side, q.y >= 0, is not among them: a bead crosses the plane in one step only in a
+  // run that blows up.
+  std::array<double, 5> touch_margins(const Vec3& q, double r) const {
+    return {r - q.y(), q.x(), length - q.x(), q.z() - z_min, z_max - q.z()};
+  }
   // Has a bead at lab position x left the vanes for good: beyond the tips' radius, or below or
   // above the vanes' vertical extent?
   bool beyond(const Vec3& x) const {
     return x.x() * x.x() + x.y() * x.y() > length * length || x.z() < z_min * cos_pitch ||
            x.z() > z_max * cos_pitch;
+  }
+  // How far from beyond() the bead is (m^2 for the radius, m for the heights; all >= 0 until it
+  // has left).
+  std::array<double, 3> stay_margins(const Vec3& x) const {
+    return {length * length - (x.x() * x.x() + x.y() * x.y()), x.z() - z_min * cos_pitch,
+            z_max * cos_pitch - x.z()};
   }
 
   // Velocity of a material point of the turning vanes (or disc) at lab position r: Omega z x r.
@@ -69,6 +83,10 @@ struct Disc {
   bool touches(const Vec3& x, double r) const {
     const double d = x.z() - z;
     return enabled && d >= 0.0 && d < r && x.x() * x.x() + x.y() * x.y() <= radius * radius;
+  }
+  // How far inside each condition of touches() the bead is (m, m^2; the first is the overlap).
+  std::array<double, 2> touch_margins(const Vec3& x, double r) const {
+    return {r - (x.z() - z), radius * radius - (x.x() * x.x() + x.y() * x.y())};
   }
 };
 

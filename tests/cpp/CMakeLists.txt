@@ -7,6 +7,7 @@ set(VANEDEM_TESTS
   test_rolling
   test_single_bead_vane
   test_vane_contacts
+  test_probe
   test_energy_ledger
   test_neighbour_list
   test_packing

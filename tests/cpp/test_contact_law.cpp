@@ -1,10 +1,12 @@
 // The contact law alone (engine/contact_law.hpp), against SPEC §3 written out by hand.
 #include <gtest/gtest.h>
 
+#include <array>
 #include <cmath>
 
 #include "contact_law.hpp"
 #include "params.hpp"
+#include "partial_step.hpp"
 
 using namespace vanedem;
 
@@ -17,10 +19,10 @@ TEST(ContactLaw, NormalForceIsSpringPlusDashpot) {
   law.bn = 2.0;  // N s/m
   const Vec3 n(0, 0, 1);
   // Approaching at 0.5 m/s with overlap 1e-5 m: N = Kn d + bn * 0.5.
-  const ContactForce c = contact_force(law, {1e-5, n, Vec3(0, 0, -0.5), Vec3::Zero()}, 1e-6);
+  const ContactForce c = contact_force(law, {1e-5, n, 0.5, Vec3::Zero(), Vec3::Zero()});
   EXPECT_DOUBLE_EQ(c.normal, 75e3 * 1e-5 + 2.0 * 0.5);
   EXPECT_DOUBLE_EQ(c.force.z(), c.normal);
-  EXPECT_DOUBLE_EQ(c.damping_loss, 2.0 * 0.5 * 0.5 * 1e-6);  // bn v^2 dt
+  EXPECT_DOUBLE_EQ(c.damping_power, 2.0 * 0.5 * 0.5);  // bn v^2
   EXPECT_DOUBLE_EQ(c.elastic_energy, 0.5 * 75e3 * 1e-10);
 }
 
@@ -28,10 +30,12 @@ TEST(ContactLaw, NegativeNormalUnlessClamped) {
   ContactParams law = kLaw;
   law.bn = 2.0;
   const Vec3 n(0, 0, 1);
-  const ContactState separating{1e-6, n, Vec3(0, 0, 1.0), Vec3::Zero()};  // Kn d = 0.075 < bn v = 2
-  EXPECT_DOUBLE_EQ(contact_force(law, separating, 1e-6).normal, 75e3 * 1e-6 - 2.0);
+  const ContactState separating{1e-6, n, -1.0, Vec3::Zero(), Vec3::Zero()};  // Kn d = 0.075 < bn v = 2
+  EXPECT_DOUBLE_EQ(contact_force(law, separating).normal, 75e3 * 1e-6 - 2.0);
   law.clamp_normal = true;
-  EXPECT_DOUBLE_EQ(contact_force(law, separating, 1e-6).normal, 0.0);
+  EXPECT_DOUBLE_EQ(contact_force(law, separating).normal, 0.0);
+  // Clamped, the dashpot's power is what takes the spring's force away: (0 - Kn d) d(dn)/dt.
+  EXPECT_DOUBLE_EQ(contact_force(law, separating).damping_power, 75e3 * 1e-6 * 1.0);
 }
 
 // Stick-slip: sheared at constant rate under constant N, T follows Kt * displacement up to mu N,
@@ -40,33 +44,43 @@ TEST(ContactLaw, StickSlip) {
   const Vec3 n(0, 0, 1);
   const double overlap = 1e-5, N = kLaw.kn * overlap;  // no damping, no normal motion
   const double shear_rate = 0.01, dt = 1e-6;          // m/s, s
+  const double s = shear_rate * dt;                   // m, slip per step
   Vec3 spring = Vec3::Zero();
-  double slip_loss = 0.0;
+  double slip_loss = 0.0, work = 0.0;
   for (int step = 1; step <= 2000; ++step) {
-    const ContactForce c = contact_force(kLaw, {overlap, n, Vec3(shear_rate, 0, 0), spring}, dt);
+    const double force_before = kLaw.kt * spring.norm();
+    const ContactForce c = contact_force(kLaw, {overlap, n, 0.0, Vec3(s, 0, 0), spring});
     spring = c.spring;
     slip_loss += c.friction_loss;
-    const double displacement = shear_rate * dt * step;
+    work += 0.5 * (force_before + c.tangential) * s;  // trapezoidal work on the slip
+    const double displacement = s * step;
     const double expected = std::min(kLaw.kt * displacement, kLaw.mu * N);
     ASSERT_NEAR(c.tangential, expected, 1e-9 * kLaw.mu * N) << "step " << step;
     ASSERT_NEAR(c.force.x(), -expected, 1e-9 * kLaw.mu * N);
     ASSERT_EQ(c.sliding, kLaw.kt * displacement > kLaw.mu * N);
   }
-  // Loss: mu N times the sliding displacement (total minus the spring's mu N / Kt).
-  const double total = shear_rate * dt * 2000;
-  EXPECT_NEAR(slip_loss, kLaw.mu * N * (total - kLaw.mu * N / kLaw.kt), 1e-9 * slip_loss);
+  // The loss is the trapezoidal work on the slip minus the energy the spring holds at the end ...
+  const double cut = kLaw.mu * N / kLaw.kt;  // m, the spring's length while it slides
+  EXPECT_NEAR(slip_loss, work - 0.5 * kLaw.kt * cut * cut, 1e-12 * slip_loss);
+  // ... which is mu N times the sliding displacement (the total minus the spring's mu N / Kt),
+  // but for the step where the spring reached the limit, where the trapezoidal rule's force
+  // differs from the exact one by at most mu N / 2 over one slip s.
+  const double total = s * 2000;
+  EXPECT_NEAR(slip_loss, kLaw.mu * N * (total - cut), 0.5 * kLaw.mu * N * s);
 }
 
 TEST(ContactLaw, NoFrictionWithoutCompression) {
   ContactParams law = kLaw;
   law.bn = 10.0;
   const Vec3 n(0, 0, 1);
-  // Separating fast: N < 0, so T = 0 and the spring is let go.
-  const ContactForce c = contact_force(law, {1e-6, n, Vec3(0.1, 0, 1.0), Vec3(1e-6, 0, 0)}, 1e-6);
+  // Separating fast: N < 0, so T = 0 and the spring is let go. The loss is the energy the
+  // spring held, 1/2 Kt s^2, plus the work of the mean force, Kt s / 2, on the slip since.
+  const double s = 1e-6, slip = 1e-7;  // m
+  const ContactForce c = contact_force(law, {1e-6, n, -1.0, Vec3(slip, 0, 0), Vec3(s, 0, 0)});
   EXPECT_LT(c.normal, 0.0);
   EXPECT_EQ(c.tangential, 0.0);
   EXPECT_EQ(c.spring.norm(), 0.0);
-  EXPECT_DOUBLE_EQ(c.friction_loss, 0.5 * law.kt * 1e-12);
+  EXPECT_DOUBLE_EQ(c.friction_loss, 0.5 * law.kt * s * s + 0.5 * law.kt * s * slip);
 }
 
 TEST(ContactLaw, SpringCarriedIntoNewPlaneKeepsLength) {
@@ -86,4 +100,35 @@ TEST(ContactLaw, DerivedStiffnessAndDamping) {
   EXPECT_NEAR(d.bn_pair, 2 * std::sqrt(d.mass / 2 * 75e3) * -ln_e / std::sqrt(M_PI * M_PI + ln_e * ln_e), 1e-12);
   EXPECT_NEAR(d.bn_wall, d.bn_pair * std::sqrt(2.0), 1e-12);
   EXPECT_NEAR(d.dt, d.contact_time / 50, 1e-18);
+}
+
+// The instant a contact began or ended inside a step, from its margins taken as linear in time
+// (engine/partial_step.hpp), and the correction to the closing half kick.
+TEST(PartialStep, InstantWhereTheMarginsCross) {
+  // one margin crosses: from 0.3 to -0.1, three quarters of the way
+  Crossing c = ended(std::array<double, 2>{0.3, 1.0}, std::array<double, 2>{-0.1, 0.5});
+  EXPECT_DOUBLE_EQ(c.fraction, 0.75);
+  EXPECT_EQ(c.margin, 0u);
+  // two cross: the contact ended with the first, margin 1 at 0.2 / 0.8 = 0.25
+  c = ended(std::array<double, 2>{0.3, 0.2}, std::array<double, 2>{-0.1, -0.6});
+  EXPECT_DOUBLE_EQ(c.fraction, 0.25);
+  EXPECT_EQ(c.margin, 1u);
+  // began: the last to cross decides
+  c = began(std::array<double, 2>{-0.1, -0.6}, std::array<double, 2>{0.3, 0.2});
+  EXPECT_DOUBLE_EQ(c.fraction, 0.75);
+  EXPECT_EQ(c.margin, 1u);
+  // none crossed (the record and the margins disagree): the whole step, and no margin named
+  c = began(std::array<double, 2>{0.1, 0.2}, std::array<double, 2>{0.3, 0.2});
+  EXPECT_EQ(c.fraction, 0.0);
+  EXPECT_EQ(c.margin, 2u);
+}
+
+TEST(PartialStep, CorrectionIsTheTrapezoidOverThePartInContactMinusTheHalfKick) {
+  const double h = 0.5e-6;  // s, half a step
+  // onset 0.3 of the way into the step: in contact 0.7 dt, force from 2 N (the dashpot's) to 4 N
+  EXPECT_DOUBLE_EQ(partial_step_correction(0.7 * 2 * h, 2.0, 4.0, h), 0.5 * 0.7e-6 * (2.0 + 4.0) - h * 4.0);
+  // a contact on for the whole step with an unchanging force: the half kick it lacked
+  EXPECT_DOUBLE_EQ(partial_step_correction(2 * h, 3.0, 3.0, h), h * 3.0);
+  // a contact that ended as the step began: the half kick taken back
+  EXPECT_DOUBLE_EQ(partial_step_correction(0.0, 0.0, 3.0, h), -h * 3.0);
 }

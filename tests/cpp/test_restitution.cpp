@@ -1,10 +1,17 @@
 // Head-on impacts, bead-bead and bead-vane: the restitution coefficient equals e and the contact
 // lasts pi / omega_d, omega_d = sqrt(Kn/m* - (bn/2m*)^2), with m* = m/2 (pair) or m (vane):
 // the damped linear oscillator of SPEC §3, solved by hand.
+//
+// The dashpot makes the normal force of Eq. 1 jump, from 0 to bn v_in when the surfaces meet and
+// from -bn v_out to 0 when they part, each somewhere inside a time step. The engine gives a
+// contact that begins or ends inside a step the impulse of the part it lasts
+// (engine/partial_step.hpp), so that e is second order in dt whatever the phase of the onset in
+// its step: here e is checked over 32 phases, at the default dt and at steps around it, and its
+// error's order of convergence is measured.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
-#include <cstdlib>
 
 #include "helpers.hpp"
 #include "simulation.hpp"
@@ -18,21 +25,24 @@ struct Impact {
   double duration;     // s, time with overlap > 0, gap crossings interpolated linearly
 };
 
-// Runs until the bodies have separated; gap(sim) is the surface separation (m), speed(sim) the
-// normal approach speed (m/s, > 0 when approaching).
+// Runs until the bodies have separated and are 0.01 R apart; gap(sim) is the surface separation
+// (m), speed(sim) the normal approach speed (m/s, > 0 when approaching).
 template <class Gap, class Speed>
 Impact collide(Simulation& sim, Gap gap, Speed speed) {
-  const double v_before = speed(sim);
+  const double v_before = speed(sim), R = sim.params().radius;
   double t_in = -1, t_out = -1;
   double g_prev = gap(sim), t_prev = sim.time();
-  while (t_out < 0) {
+  while (t_out < 0 || gap(sim) < 0.01 * R) {
     sim.step();
     const double g = gap(sim);
     if (t_in < 0 && g_prev >= 0 && g < 0) t_in = t_prev + (sim.time() - t_prev) * g_prev / (g_prev - g);
-    if (t_in >= 0 && g_prev < 0 && g >= 0) t_out = t_prev + (sim.time() - t_prev) * g_prev / (g_prev - g);
+    if (t_in >= 0 && t_out < 0 && g_prev < 0 && g >= 0) t_out = t_prev + (sim.time() - t_prev) * g_prev / (g_prev - g);
     g_prev = g;
     t_prev = sim.time();
-    if (sim.steps() > 1000000) ADD_FAILURE() << "no separation";
+    if (sim.steps() > 1000000) {
+      ADD_FAILURE() << "no separation after 10^6 steps";
+      break;
+    }
   }
   return {-speed(sim) / v_before, t_out - t_in};
 }
@@ -42,68 +52,84 @@ double expected_duration(double m_eff, const Params& p) {
   return M_PI / std::sqrt(p.kn / m_eff - std::pow(bn / (2 * m_eff), 2));
 }
 
+constexpr int kPhases = 32;  // onsets spread evenly over one step
+
+// The impact of two beads at 1 m/s each, the first contact step's onset at `phase` (0 to 1) of
+// the step in which the gap closes.
+Impact bead_bead(const Params& p, double phase) {
+  const double R = p.radius, dt = derive(p).dt, speed = 2.0;  // m/s, relative
+  const double gap = 0.1 * R + phase * speed * dt;
+  Beads b = test_setup::beads_at({Vec3(0.5, 0.1, 0.0), Vec3(0.5 + 2 * R + gap, 0.1, 0.0)});
+  b.velocity[0] = Vec3(1.0, 0, 0);
+  b.velocity[1] = Vec3(-1.0, 0, 0);
+  Simulation sim(p, b);
+  auto distance = [&](const Simulation& s) { return (s.beads().position[1] - s.beads().position[0]).norm() - 2 * R; };
+  auto approach = [](const Simulation& s) { return s.beads().velocity[0].x() - s.beads().velocity[1].x(); };
+  return collide(sim, distance, approach);
+}
+
+// A bead onto the still vane at 1 m/s.
+Impact bead_vane(const Params& p, double phase) {
+  const double R = p.radius, dt = derive(p).dt, speed = 1.0;
+  Beads b = test_setup::beads_at({Vec3(0.5, R + 0.1 * R + phase * speed * dt, 0.0)});
+  b.velocity[0] = Vec3(0, -speed, 0);
+  Simulation sim(p, b);
+  auto distance = [&](const Simulation& s) { return s.beads().position[0].y() - R; };
+  auto approach = [](const Simulation& s) { return -s.beads().velocity[0].y(); };
+  return collide(sim, distance, approach);
+}
+
+// The largest error of e over the onset phases, relative to e; the contact durations checked on
+// the way (1 %).
+template <class Impact_>
+double worst_restitution_error(const Params& p, double m_eff, Impact_ impact) {
+  double worst = 0.0;
+  for (int k = 0; k < kPhases; ++k) {
+    const double phase = (k + 0.5) / kPhases;
+    const Impact i = impact(p, phase);
+    worst = std::max(worst, std::fabs(i.restitution / p.restitution - 1.0));
+    EXPECT_NEAR(i.duration, expected_duration(m_eff, p), 0.01 * expected_duration(m_eff, p))
+        << "onset phase " << phase << ", dt = tc * " << p.dt_fraction;
+  }
+  return worst;
+}
+
 }  // namespace
 
-// The dashpot makes the normal force of Eq. 1 jump, from 0 to bn v_in when the surfaces meet and
-// from -bn v_out to 0 when they part, each somewhere inside a time step: each jump changes the
-// relative velocity by up to (bn/m*) v dt / 2 = zeta omega_0 dt v, so e errs by up to
-// 2 zeta omega_0 dt depending on where in the steps the contact starts and ends. The 0.5 % is
-// checked at dt = tc/200 for several such phases (initial gaps); at the default dt = tc/50 the
-// bound above.
-struct Case {
-  double restitution, dt_fraction, tolerance;
-};
+class Restitution : public ::testing::TestWithParam<double> {};
 
-class Restitution : public ::testing::TestWithParam<Case> {};
-
-TEST_P(Restitution, BeadBead) {
-  const Case k = GetParam();
-  for (double gap_in_radii : {0.1, 0.1371, 0.1733}) {
-    Params p = test_setup::quiet_params();
-    p.restitution = k.restitution;
-    p.dt_fraction = k.dt_fraction;
-    const double R = p.radius;
-    Beads b = test_setup::beads_at({Vec3(0.5, 0.1, 0.0), Vec3(0.5 + 2 * R + gap_in_radii * R, 0.1, 0.0)});
-    b.velocity[0] = Vec3(1.0, 0, 0);
-    b.velocity[1] = Vec3(-1.0, 0, 0);
-    Simulation sim(p, b);
-    auto gap = [&](const Simulation& s) { return (s.beads().position[1] - s.beads().position[0]).norm() - 2 * R; };
-    auto speed = [](const Simulation& s) { return s.beads().velocity[0].x() - s.beads().velocity[1].x(); };
-    const Impact impact = collide(sim, gap, speed);
-    const double m = derive(p).mass;
-    EXPECT_NEAR(impact.restitution, p.restitution, k.tolerance * p.restitution) << "gap " << gap_in_radii << " R";
-    EXPECT_NEAR(impact.duration, expected_duration(m / 2, p), 0.01 * expected_duration(m / 2, p));
+// At the default dt = tc/50, within 1 % of e at every onset phase. For a pair, tc/50 is a whole
+// number of steps per contact, so that the release falls at the phase of the onset; dt = tc/47.3
+// and tc/53.7 decouple them. (For the vane, m* = m: its contact lasts sqrt(2) tc, 70.7 steps.)
+TEST_P(Restitution, WithinOnePercentAtEveryOnsetPhase) {
+  Params p = test_setup::quiet_params();
+  p.restitution = GetParam();
+  const double m = derive(p).mass;
+  for (double steps_per_contact : {50.0, 47.3, 53.7}) {
+    p.dt_fraction = 1.0 / steps_per_contact;
+    EXPECT_LT(worst_restitution_error(p, m / 2, bead_bead), 0.01) << "bead-bead, dt = tc/" << steps_per_contact;
+    EXPECT_LT(worst_restitution_error(p, m, bead_vane), 0.01) << "bead-vane, dt = tc/" << steps_per_contact;
   }
 }
 
-TEST_P(Restitution, BeadVane) {
-  const Case k = GetParam();
-  for (double gap_in_radii : {0.1, 0.1371, 0.1733}) {
-    Params p = test_setup::quiet_params();
-    p.restitution = k.restitution;
-    p.dt_fraction = k.dt_fraction;
-    const double R = p.radius;
-    Beads b = test_setup::beads_at({Vec3(0.5, R + gap_in_radii * R, 0.0)});
-    b.velocity[0] = Vec3(0, -1.0, 0);
-    Simulation sim(p, b);
-    auto gap = [&](const Simulation& s) { return s.beads().position[0].y() - R; };
-    auto speed = [](const Simulation& s) { return -s.beads().velocity[0].y(); };
-    const Impact impact = collide(sim, gap, speed);
-    const double m = derive(p).mass;
-    EXPECT_NEAR(impact.restitution, p.restitution, k.tolerance * p.restitution) << "gap " << gap_in_radii << " R";
-    EXPECT_NEAR(impact.duration, expected_duration(m, p), 0.01 * expected_duration(m, p));
+// The worst error over the phases falls as dt^2: measured order >= 1.8 between tc/25, tc/50 and
+// tc/100 (slightly off the whole numbers of steps, as above).
+TEST_P(Restitution, SecondOrderInTheTimeStep) {
+  Params p = test_setup::quiet_params();
+  p.restitution = GetParam();
+  const double m = derive(p).mass;
+  double pair[3], vane[3];
+  const double steps[3] = {25.3, 50.6, 101.2};
+  for (int s = 0; s < 3; ++s) {
+    p.dt_fraction = 1.0 / steps[s];
+    pair[s] = worst_restitution_error(p, m / 2, bead_bead);
+    vane[s] = worst_restitution_error(p, m, bead_vane);
   }
-}
-
-// 2 zeta omega_0 dt at dt = tc/50, with omega_0 tc = pi / sqrt(1 - zeta^2) for the pair (m* = m/2,
-// the larger omega_0 of the two kinds of contact).
-double default_dt_bound(double e) {
-  const double zeta = -std::log(e) / std::sqrt(M_PI * M_PI + std::log(e) * std::log(e));
-  return 2 * zeta * 0.02 * M_PI / std::sqrt(1 - zeta * zeta);
+  for (int s = 0; s < 2; ++s) {
+    EXPECT_GT(std::log2(pair[s] / pair[s + 1]), 1.8) << "bead-bead, tc/" << steps[s] << " to tc/" << steps[s + 1];
+    EXPECT_GT(std::log2(vane[s] / vane[s + 1]), 1.8) << "bead-vane, tc/" << steps[s] << " to tc/" << steps[s + 1];
+  }
 }
 
 // The paper's e = 0.2, and two others to show the damping formula holds beyond it.
-INSTANTIATE_TEST_SUITE_P(
-    Coefficients, Restitution,
-    ::testing::Values(Case{0.2, 0.005, 0.005}, Case{0.5, 0.005, 0.005}, Case{0.9, 0.005, 0.005},
-                      Case{0.2, 0.02, default_dt_bound(0.2)}, Case{0.5, 0.02, default_dt_bound(0.5)}));
+INSTANTIATE_TEST_SUITE_P(Coefficients, Restitution, ::testing::Values(0.2, 0.5, 0.9));

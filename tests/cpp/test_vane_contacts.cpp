@@ -3,7 +3,8 @@
 // contacts that opened by comparing it with the new one. Here every bead's contact is checked
 // at every step against whether its centre lies within R of the vane's plane, on its pushing
 // side and over the rectangle; and the energy of the springs let go when contacts open is
-// checked against the springs the contacts held the step before.
+// checked against the springs the contacts held the step before, with the work their force did
+// until the instant the contact opened (engine/partial_step.hpp).
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -22,12 +23,17 @@ namespace {
 // it and moving off it, so that the contacts open one after the other. They are
 // 0.01 m apart: no bead-bead contacts. Elastic contacts (e = 1: no dashpot, so N = Kn overlap > 0
 // while they touch) and friction high enough that a contact slides only as it is about to open:
-// on the steps where none slides, the only friction loss is the energy of the springs let go,
-// (1/2) Kt |spring|^2 each.
+// on the steps where none slides, the only friction loss is that of the springs let go. Each
+// held (1/2) Kt |s|^2 at the last evaluation, and its force -Kt s went on working on the slip
+// of the contact point for the part f of the step until the overlap ended (f from the overlap,
+// linear in time: (R - y_before) / (y_after - y_before)): by the trapezoidal rule between that
+// force and zero, (1/2) f dt Kt s . u, u the bead's velocity along the vane over the step. Spins
+// are blocked, so that u is the bead's own velocity, (x_after - x_before) / dt in the plane.
 void check_contacts_open_one_by_one(int threads) {
   Params p = test_setup::quiet_params();
   p.restitution = 1.0;
   p.mu_wall = 10.0;
+  p.rotations = false;
   const double R = p.radius;
   const int n = 12;
   Beads b;
@@ -41,13 +47,14 @@ void check_contacts_open_one_by_one(int threads) {
   Simulation sim(p, b, threads);
   const Derived d = derive(p);
   const Vane& vane = sim.vane();
-  std::vector<Vec3> spring_before(n);
+  std::vector<Vec3> spring_before(n), position_before(n);
   std::vector<bool> touching_before(n);
   int opened = 0, checked = 0;
   double released_total = 0.0;
   for (int step = 0; step < 4000; ++step) {
     for (int k = 0; k < n; ++k) {
       spring_before[k] = sim.vane_contact(k).spring;
+      position_before[k] = sim.beads().position[k];
       touching_before[k] = sim.vane_contact(k).touching;
     }
     sim.step();
@@ -62,7 +69,10 @@ void check_contacts_open_one_by_one(int threads) {
       if (touches) expected_on_vane.push_back(k);
       if (touching_before[k] && !touches) {
         ++opened;
-        released += 0.5 * d.kt * spring_before[k].squaredNorm();
+        const Vec3& s = spring_before[k];
+        const Vec3 u = (x - position_before[k]) / d.dt;
+        const double f = (R - position_before[k].y()) / (x.y() - position_before[k].y());
+        released += 0.5 * d.kt * s.squaredNorm() + 0.5 * f * d.dt * d.kt * s.dot(Vec3(u.x(), 0.0, u.z()));
         EXPECT_EQ(c.spring, Vec3::Zero()) << "bead " << k;
         EXPECT_EQ(c.normal, 0.0) << "bead " << k;
         EXPECT_EQ(c.tangential, 0.0) << "bead " << k;
@@ -79,7 +89,7 @@ void check_contacts_open_one_by_one(int threads) {
       sliding = sliding || c.tangential >= (1.0 - 1e-9) * p.mu_wall * c.normal;
     }
     if (!sliding) {
-      EXPECT_NEAR(sim.tally().friction_loss, released, 1e-12 * released + 1e-30) << "step " << step;
+      EXPECT_NEAR(sim.tally().kind[kBeadVane].friction, released, 1e-9 * released + 1e-30) << "step " << step;
       if (released > 0.0) ++checked;
     }
     released_total += released;

@@ -12,12 +12,15 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 ENGINE = REPO / "build" / "bin" / "vanedem"
 
-SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts", "probe_sliding_ratio",
-             "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping", "W_vane", "W_disc", "W_gravity",
-             "x_mean", "beads_on_vane", "beads_left"]
+SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts",
+             "probe_sum_T_all", "probe_sum_N_all", "probe_contacts_all", "probe_sliding_ratio",
+             "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping",
+             "E_elastic_bead", "E_elastic_vane", "E_elastic_disc", "E_friction_bead", "E_friction_vane",
+             "E_friction_disc", "E_damping_bead", "E_damping_vane", "E_damping_disc",
+             "W_vane", "W_disc", "W_gravity", "x_mean", "beads_on_vane", "beads_left"]
 ROOT_ATTRS = ["contact.kt_resolved", "contact.bn_pair", "contact.bn_wall", "run.dt_resolved",
               "run.contact_time", "particles.mass", "omega", "bead_count", "steps", "end_time",
-              "end_reason", "mu_eff_mean", "sliding_ratio_mean", "wall_time", "experiment_file",
+              "end_reason", "mu_eff_mean", "mu_eff_all_mean", "sliding_ratio_mean", "wall_time", "experiment_file",
               "experiment_toml", "overrides", "engine_version", "source_revision"]
 
 
@@ -113,3 +116,25 @@ def test_mu_eff_mean_is_the_force_weighted_mean(run_file):
     T, N = (steps * s["probe_sum_T"][:]).sum(), (steps * s["probe_sum_N"][:]).sum()
     assert N > 0
     assert run_file.attrs["mu_eff_mean"] == pytest.approx(T / N, rel=1e-9)
+    T_all, N_all = (steps * s["probe_sum_T_all"][:]).sum(), (steps * s["probe_sum_N_all"][:]).sum()
+    assert run_file.attrs["mu_eff_all_mean"] == pytest.approx(T_all / N_all, rel=1e-9)
+
+
+def test_probe_pressing_contacts_are_a_subset(run_file):
+    """The pressing contacts (N > 0) are some of the probe's contacts: fewer of them, the same
+    tangential forces (T = 0 when N <= 0), and a larger sum of N (the others' N <= 0)."""
+    s = run_file["series"]
+    assert np.all(s["probe_contacts"][:] <= s["probe_contacts_all"][:])
+    np.testing.assert_allclose(s["probe_sum_T"][:], s["probe_sum_T_all"][:], rtol=1e-12, atol=1e-15)
+    assert np.all(s["probe_sum_N"][:] >= s["probe_sum_N_all"][:] - 1e-12 * np.abs(s["probe_sum_N"][:]))
+
+
+def test_energies_by_kind_of_contact_add_up(run_file):
+    s = run_file["series"]
+    scale = np.abs(s["W_vane"][-1])
+    for term in ["E_elastic", "E_friction", "E_damping"]:
+        parts = s[term + "_bead"][:] + s[term + "_vane"][:] + s[term + "_disc"][:]
+        np.testing.assert_allclose(s[term][:], parts, rtol=0, atol=1e-12 * scale, err_msg=term)
+    # No disc in this run.
+    for term in ["E_elastic_disc", "E_friction_disc", "E_damping_disc", "W_disc"]:
+        assert np.all(s[term][:] == 0.0), term
