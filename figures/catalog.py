@@ -3,7 +3,7 @@
 Runs that several figures need are one experiment: figs 5, 8 and 9 share the μ sweep of
 experiments/fig08.toml; figs 11 and 12 the μ × Ω × rotations sweep of fig12.toml; figs 3 and 4 the
 snapshot runs of fig03.toml; figs 6 and 7 those of fig06.toml; fig 1 is the t = 0 snapshot of the
-fig. 2 run.
+fig. 2 run. The convergence study (not a figure of the paper) has its own dt sweep.
 """
 from __future__ import annotations
 
@@ -30,6 +30,7 @@ FIGURES = {
     "fig10": Use("fig10"),
     "fig11": Use("fig12", {"vane.rpm": 500, "run.rotations": True}),
     "fig12": Use("fig12"),
+    "convergence": Use("convergence"),  # the time step's error (figures/time_step.py)
 }
 
 EXPERIMENTS = sorted({use.experiment for use in FIGURES.values()})

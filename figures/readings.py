@@ -17,7 +17,7 @@ CAPTIONS = {
     "fig04": "(a, b) The inertial numbers J = (∂Vy/∂y) R √(π/(3xΩ²(h − y))) and "
              "J' = (∂Vx/∂x) R √(π/(3ΩVx(h − y))) on the same slab; (c) the ratio of the traction "
              "rate ∂Vx/∂x to the shear rate ∂Vx/∂y, averaged over the layers, at 500 and 700 rpm.",
-    "fig05": "Effective friction Σ|T|/ΣN over the bead-vane contacts of the probe "
+    "fig05": "Effective friction Σ|T|/ΣN over the pressing (N > 0) bead-vane contacts of the probe "
              "(x ∈ [40 R, 60 R], z ∈ [3 R, 23 R]) in 1 ms blocks, one packing per μ; the legend "
              "gives, relative to the mean, the standard deviation, the largest excursion and the "
              "standard deviation of the fast part (about a 5 ms moving mean), over the blocks "
@@ -32,7 +32,7 @@ CAPTIONS = {
              "per layer (2 R thick, counted from the vane) over the beads still on the vane, "
              "Ωt ∈ [0.3, 2.5] rad, for μ = 0.1 and 0.8. Error bars: standard error over the "
              "(bead, snapshot) samples, which are correlated, so the bars are lower bounds.",
-    "fig08": "Mean effective friction of each run over the probe's bead-vane contacts, mean of "
+    "fig08": "Mean effective friction of each run over the probe's pressing bead-vane contacts, mean of "
              "the packings with its 95 % interval: SPEC's μeff = Σ_t Σ|T| / Σ_t ΣN (Eq. 7, the "
              "magnitudes of the tangential forces added), rotations free and blocked, and for "
              "the free rotations the net friction |Σ_t ΣT⃗| / Σ_t ΣN (the magnitude of their "
@@ -46,6 +46,11 @@ CAPTIONS = {
     "fig11": "Share of the bead-bead contacts that are at the Coulomb limit, counted over every "
              "time step of the run, in five radial bins of 66 R along the vane (μ' = 0.4, "
              "500 rpm, rotations free, one packing).",
+    "convergence": "The time-step error of the runs of fig. 8 (μ' = 0.2, 500 rpm, until every "
+                   "bead has left the vane or 0.1 s) at μ = 0.3 and 0.8, rotations free and "
+                   "blocked, with dt from tc/12.5 to tc/400 (default tc/50): (a) the relative "
+                   "error of μeff, the net friction and Rs against their dt → 0 limits, (b) the "
+                   "energy ledger's residual (docs/time-step.md).",
     "fig12": "Frictional dissipation Ef (all contacts, cumulated) plus rotational kinetic energy "
              "Er when the beads' mean radial position reaches 166 R, μ' = 0.4, one packing per "
              "point; (b) the same divided by the work W the vane has done by then.",

@@ -7,6 +7,7 @@ import math
 
 import claims
 import readings
+import time_step
 import vanedem_data as vd
 
 FIGURES = [
@@ -115,6 +116,41 @@ def net_section(net, missing: str) -> list[str]:
     return lines + [""]
 
 
+def time_step_section(study) -> list[str]:
+    """The convergence study: each statistic's error at the default dt (figures/time_step.py)."""
+    n = study[0].values.shape[1]
+    lines = ["## The time step: how far the default dt is from dt → 0", "",
+             "![convergence](convergence.png)", "", readings.CAPTIONS["convergence"], "",
+             f"Runs: {study[0].values.size * len({(c.mu, c.rotations) for c in study})} of "
+             f"`experiments/convergence.toml` ({n} packings per point). Error at tc/50: the mean "
+             "over the packings of the run's value minus its own dt → 0 limit (Richardson, from "
+             f"{time_step.dt_label(study[0].dt_fractions[-2])} and "
+             f"{time_step.dt_label(study[0].dt_fractions[-1])}, order 2 assumed), with twice its "
+             "standard error; order: least-squares slope of log|error| against log dt over the "
+             "steps where the error exceeds twice its standard error (— where fewer than two do).",
+             "", "| statistic | case | at tc/50 | dt → 0 | error at tc/50 | ± 2 s.e. | order |",
+             "|---|---|---|---|---|---|---|"]
+    for c in study:
+        k = c.at(time_step.DEFAULT_DT_FRACTION)
+        value = float(c.values[k].mean())
+        order = f"{c.order:.2f}" if math.isfinite(c.order) else "—"
+        if c.limit == 0.0:   # the ledger residual: an error itself
+            lines.append(f"| {c.statistic} | {c.case} | {value:.2e} | 0 | {value:.2e} | "
+                         f"{2 * c.noise[k]:.1e} | {order} |")
+        else:
+            rel, noise = c.relative_error_at_default()
+            lines.append(f"| {c.statistic} | {c.case} | {value:.4f} | {c.limit:.4f} | "
+                         f"{100 * rel:+.2f} % | {100 * noise:.2f} % | {order} |")
+    within = [c for c in study if c.limit != 0.0]
+    worst = max(abs(c.relative_error_at_default()[0]) + c.relative_error_at_default()[1]
+                for c in within)
+    lines += ["", f"Every probe statistic at tc/50 lies within {100 * worst:.2f} % of its dt → 0 "
+              "limit, the noise included (SPEC asks for 1 %)." if worst < 0.01 else
+              f"Not every probe statistic lies within 1 % of its dt → 0 limit at tc/50: the "
+              f"largest error, the noise included, is {100 * worst:.2f} %.", ""]
+    return lines
+
+
 def main():
     verdicts = {}
     for claim, (figure, check) in CHECKS.items():
@@ -154,6 +190,7 @@ def main():
         cells = [claim, v.text, verdict_word(v), measured]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
+    lines += time_step_section(time_step.study())
     for figure, title, figure_claims in FIGURES:
         lines += [f"## {figure}: {title}", "", f"![{figure}]({figure}.png)", ""]
         lines += [readings.CAPTIONS[figure], ""]

@@ -2,7 +2,7 @@
 # Included by the top Makefile, which defines PY (an interpreter with numpy, matplotlib, h5py)
 # and the rule that builds build/bin/vanedem.
 #
-#   make figures          all twelve figures and figures/out/REPORT.md
+#   make figures          all twelve figures, the convergence study and figures/out/REPORT.md
 #   make fig08            one figure, and only the runs it needs
 #   make -j2 figures      runs in parallel
 #   make RUNNER="srun -n1 -c1" -j64 figures    every engine call prefixed by RUNNER
@@ -16,11 +16,11 @@
 PY ?= /usr/bin/python3
 RUNNER ?=
 
-FIGURE_NAMES := fig01 fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12
-RUN_EXPERIMENTS := fig02 fig03 fig06 fig08 fig10 fig12
+FIGURE_NAMES := fig01 fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12 convergence
+RUN_EXPERIMENTS := fig02 fig03 fig06 fig08 fig10 fig12 convergence
 FIGURE_OUT := figures/out
 FIGURE_LIBS := figures/vanedem_data.py figures/style.py figures/stats.py figures/catalog.py \
-               figures/sweeps.py
+               figures/sweeps.py figures/time_step.py
 
 ALL_RUNS :=
 ifeq ($(filter clean clean-runs clean-figures,$(MAKECMDGOALS)),)

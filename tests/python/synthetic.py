@@ -46,7 +46,8 @@ def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, s
     dt_series = p["output.series_interval"]
     time = np.arange(0, end_time + 1e-12, dt_series)
     S, B = len(time), int(p["output.radial_bins"])
-    level = min(mu, 0.3) if free else mu
+    # a made-up time-step error, second order and none at the default dt = tc/50: + 1 % at tc/20
+    level = (min(mu, 0.3) if free else mu) * (1 + 25 * (p["run.dt_fraction"] ** 2 - 0.02 ** 2))
     noise = 0.02 if mu <= 0.2 else 0.15
     passage = np.exp(-((time - 0.03) / 0.012) ** 2)          # the flow passes the probe
     sum_N = 0.5 * passage
@@ -67,10 +68,14 @@ def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, s
         "probe_sliding_ratio": np.full(S, rs),
         "E_trans": 0.4 * w_vane, "E_rot": e_rot, "E_elastic": 1e-4 * w_vane,
         "E_friction": e_fric, "E_damping": 0.05 * w_vane, "W_vane": w_vane,
-        "W_gravity": np.zeros(S), "x_mean": x_mean,
+        "W_disc": np.zeros(S), "x_mean": x_mean,
         "beads_on_vane": np.full(S, beads), "beads_left": np.zeros(S, dtype=np.int64),
         "pp_contacts": pp_contacts, "pp_sliding": pp_sliding,
     }
+    # gravity's work closes the energy ledger up to a made-up residual of second order in dt
+    taken = (series["E_trans"] - series["E_trans"][0] + series["E_rot"] - series["E_rot"][0]
+             + series["E_elastic"] + series["E_friction"] + series["E_damping"])
+    series["W_gravity"] = taken - w_vane + 7e-3 * p["run.dt_fraction"] ** 2 * w_vane
     if not net_friction:
         del series["probe_sum_Tx"], series["probe_sum_Tz"]
 

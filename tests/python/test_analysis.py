@@ -219,3 +219,54 @@ def test_net_friction_of_an_old_run_file_says_what_is_missing(tmp_path):
         vd.run_net_friction(data)
     with pytest.raises(vd.MissingSeries, match="old.h5"):
         vd.net_friction_series(data)
+
+
+# ------------------------------------------------------------------ the convergence study
+def _study_values(fractions, law, packings=3, noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    offsets = np.array([0.01, -0.02, 0.005])[:packings]   # a packing's own level, at every dt
+    return np.array([[law(h) + offsets[k] + noise * rng.standard_normal() for k in range(packings)]
+                     for h in fractions])
+
+
+def test_convergence_recovers_the_limit_and_the_order():
+    """S(h) = S0 + C h^2 + (the packing's own level): Richardson from the two finest steps is
+    exact for it, so the errors are C h^2 and the fitted order 2."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    S0, C = 0.45, -3.0
+    values = _study_values(fractions, lambda h: S0 + C * h ** 2)
+    stat = time_step.STATISTICS[0]
+    c = time_step.converge(stat, 0.8, True, fractions, values)
+    assert c.limit == pytest.approx(S0 + np.mean([0.01, -0.02, 0.005]), abs=1e-12)
+    np.testing.assert_allclose(c.errors, C * fractions ** 2, rtol=1e-9, atol=1e-15)
+    assert c.order == pytest.approx(2.0, abs=1e-9)
+    rel, noise = c.relative_error_at_default()
+    assert rel == pytest.approx(C * 0.02 ** 2 / c.limit, rel=1e-9)
+    assert noise == pytest.approx(0.0, abs=1e-12)
+
+
+def test_convergence_tells_noise_from_an_error():
+    """No time-step error, only the flow's noise, different at every dt: no error is resolved
+    above twice its standard error (but by chance), and no order is claimed."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    resolved = 0
+    for seed in range(20):
+        values = _study_values(fractions, lambda h: 0.45, noise=0.003, seed=seed)
+        c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
+        resolved += int(c.resolved.sum())
+        assert not c.resolved[-2:].any()   # the limit's own points are never "resolved"
+    # with 3 packings, |mean| > 2 s.e. has a chance of about 18 % (Student t, 2 dof) per point
+    assert resolved < 0.35 * 20 * 4
+
+
+def test_ledger_statistic_is_the_residual_itself():
+    """An error statistic (the ledger residual): its limit is 0 and its order the slope of the
+    values themselves."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    values = np.array([[7e-3 * h ** 2] * 3 for h in fractions])
+    c = time_step.converge(time_step.STATISTICS[-1], 0.3, False, fractions, values)
+    assert c.limit == 0.0
+    assert c.order == pytest.approx(2.0, abs=1e-9)

@@ -7,7 +7,7 @@ import pytest
 
 from conftest import REPO
 
-FIGURES = [f"fig{n:02d}" for n in range(1, 13)]
+FIGURES = [f"fig{n:02d}" for n in range(1, 13)] + ["convergence"]
 
 
 @pytest.fixture(scope="module")
