@@ -10,6 +10,7 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+import coarse_graining as cg
 import stats
 import vanedem_data as vd
 
@@ -332,8 +333,8 @@ def check_c7(runs, saturated_from: float = 0.4) -> Verdict:
 # ----------------------------------------------------------------------- C8, C9 (figs 3, 4)
 
 def check_c8(runs) -> Verdict:
-    h = vd.ensemble_inertial(runs)
-    I = vd.finite_mean(h["I"], axis=0)                     # ensemble mean [K, layers]
+    h = cg.ensemble_inertial(runs)
+    I = cg.finite_mean(h["I"], axis=0)                     # ensemble mean [K, layers]
     theta = h["theta"][0]
     early, late, spans = [], [], []
     for i in range(I.shape[1]):
@@ -352,7 +353,7 @@ def check_c8(runs) -> Verdict:
         # layers) within a factor 3 of 0.01.
         "late I within 0.01 × 3^±1": 0.01 / 3 <= late_level <= 0.03,
     }
-    layers = [f"y = {y:g} R" for y in vd.LAYER_Y]
+    layers = [f"y = {y:g} R" for y in cg.LAYER_Y]
     numbers = {"early I (median, first third) per layer": dict(zip(layers, early)),
                "late I (median, last third) per layer": dict(zip(layers, late)),
                "late I, median over layers": late_level,
@@ -363,10 +364,10 @@ def check_c8(runs) -> Verdict:
 def gradient_ratio(runs):
     """Median over the record of (∂Vx/∂x)/(∂Vx/∂y), both averaged over the ensemble and the
     layers at each snapshot."""
-    h = vd.ensemble_inertial(runs)
+    h = cg.ensemble_inertial(runs)
     with np.errstate(invalid="ignore", divide="ignore"):
-        traction = vd.finite_mean(vd.finite_mean(h["dVx_dx"], axis=0), axis=1)
-        shear = vd.finite_mean(vd.finite_mean(h["dVx_dy"], axis=0), axis=1)
+        traction = cg.finite_mean(cg.finite_mean(h["dVx_dx"], axis=0), axis=1)
+        shear = cg.finite_mean(cg.finite_mean(h["dVx_dy"], axis=0), axis=1)
         ratio = traction / shear
     ok = np.isfinite(ratio)
     return float(np.median(ratio[ok])) if ok.any() else float("nan"), \

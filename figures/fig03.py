@@ -2,6 +2,7 @@
 5 R, 7 R (μ = 0.1, ensemble mean over packings)."""
 import numpy as np
 
+import coarse_graining as cg
 import style
 import vanedem_data as vd
 from style import plt
@@ -10,8 +11,8 @@ from style import plt
 def plot_layers(ax, theta, values, label):
     """Mean over the ensemble of a [seeds, K, L] quantity, one line per layer; the y range
     follows the 2-98 % range of the values so that a stray point does not flatten the rest."""
-    means = vd.finite_mean(values, axis=0)
-    for i, (y, colour) in enumerate(zip(vd.LAYER_Y, style.ordered_colours(len(vd.LAYER_Y)))):
+    means = cg.finite_mean(values, axis=0)
+    for i, (y, colour) in enumerate(zip(cg.LAYER_Y, style.ordered_colours(len(cg.LAYER_Y)))):
         ax.plot(theta, means[:, i], marker=".", color=colour, label=f"y = {y:g} R")
     finite = means[np.isfinite(means)]
     if finite.size:
@@ -25,7 +26,7 @@ def plot_layers(ax, theta, values, label):
 
 def main():
     runs = vd.figure_runs("fig03")
-    h = vd.ensemble_inertial(runs)
+    h = cg.ensemble_inertial(runs)
     p = runs[0][1]
     fig, ax = plt.subplots()
     plot_layers(ax, h["theta"][0], h["I"], r"inertial number $I$")

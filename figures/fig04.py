@@ -1,7 +1,6 @@
 """Fig. 4: inertial numbers J and J' vs Ωt on the slab x = 33 R (μ = 0.1, 500 rpm), and the
 ratio of the traction and shear rates (∂Vx/∂x)/(∂Vx/∂y) at 500 and 700 rpm (claim C9)."""
-import numpy as np
-
+import coarse_graining as cg
 import style
 import vanedem_data as vd
 from fig03 import plot_layers
@@ -11,7 +10,7 @@ from style import plt
 def main():
     runs = vd.figure_runs("fig04")
     rpms = sorted({r.value("vane.rpm") for r, _ in runs})
-    by_rpm = {rpm: vd.ensemble_inertial([(r, d) for r, d in runs if r.value("vane.rpm") == rpm])
+    by_rpm = {rpm: cg.ensemble_inertial([(r, d) for r, d in runs if r.value("vane.rpm") == rpm])
               for rpm in rpms}
     h = by_rpm[500] if 500 in by_rpm else by_rpm[rpms[0]]
     p = runs[0][1]
@@ -23,12 +22,8 @@ def main():
     ax_j.set_title(f"(a) J, Ω = 500 rpm, μ = {p['contact.mu_wall']:g}, μ' = {p['contact.mu_bead']:g}")
     ax_jp.set_title("(b) J', Ω = 500 rpm")
     for rpm, colour in zip(rpms, style.ordered_colours(len(rpms))):
-        hr = by_rpm[rpm]
-        with np.errstate(invalid="ignore", divide="ignore"):
-            traction = vd.finite_mean(vd.finite_mean(hr["dVx_dx"], axis=0), axis=1)
-            shear = vd.finite_mean(vd.finite_mean(hr["dVx_dy"], axis=0), axis=1)
-            ratio = traction / shear
-        ax_ratio.plot(hr["theta"][0], ratio, marker=".", color=colour, label=f"Ω = {rpm:g} rpm")
+        ratio, _, _ = cg.traction_shear_ratio(by_rpm[rpm])
+        ax_ratio.plot(by_rpm[rpm]["theta"][0], ratio, marker=".", color=colour, label=f"Ω = {rpm:g} rpm")
     ax_ratio.axhline(5, color="0.5", linestyle=":", linewidth=0.8, label="ratio 5 (paper, > 600 rpm)")
     ax_ratio.set_ylim(-2, 12)
     ax_ratio.axhline(0, color="k", linewidth=0.5)

@@ -19,8 +19,8 @@ RUNNER ?=
 FIGURE_NAMES := fig01 fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12
 RUN_EXPERIMENTS := fig02 fig03 fig06 fig08 fig10 fig12
 FIGURE_OUT := figures/out
-FIGURE_LIBS := figures/vanedem_data.py figures/style.py figures/stats.py figures/catalog.py \
-               figures/sweeps.py
+FIGURE_LIBS := figures/vanedem_data.py figures/coarse_graining.py figures/style.py \
+               figures/stats.py figures/catalog.py figures/sweeps.py
 
 ALL_RUNS :=
 ifeq ($(filter clean clean-runs clean-figures,$(MAKECMDGOALS)),)
