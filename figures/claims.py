@@ -28,9 +28,12 @@ TEXT = {
     "C9": "For Ω above 600 rpm, (∂Vx/∂x)/(∂Vx/∂y) > 5 [§3.2]",
     "C10": "At high μ, beads changing layer spin opposite (Rθ̇ > 0) to those of the first "
            "layer (Rθ̇ < 0) [§4, fig. 6]",
-    # not a claim of SPEC §6: C1 read on the net force (check_net_saturation)
+    # not claims of SPEC §6: C1 read on the net force (check_net_saturation), and what the
+    # model gives beside C8 and C9 whatever the method's choices
     "net": "The net friction |ΣT⃗|/ΣN follows μ below μ* and saturates near 0.3 above it "
            "(C1 read on the vector sum of the tangential forces, not SPEC's Eq. 7)",
+    "wall I": "I in the wall layer (y = R) stays ≈ 0.05 through the passage of the flow",
+    "ratio-Ω": "(∂Vx/∂x)/(∂Vx/∂y) does not grow with Ω between the two rotation rates",
 }
 
 
@@ -331,60 +334,226 @@ def check_c7(runs, saturated_from: float = 0.4) -> Verdict:
 
 
 # ----------------------------------------------------------------------- C8, C9 (figs 3, 4)
+#
+# The paper does not say how it estimated the gradients nor which snapshots it read, and the
+# numbers depend on it (figures/coarse_graining.py). C8 and C9 are read at every defensible
+# choice (cg.inertial_methods, cg.ratio_methods); a statement holds when it holds at all of
+# them, and the numbers say which choice gives which. What the model gives whatever the
+# choice is checked on its own (check_wall_inertial_number, check_ratio_flat_in_omega).
 
-def check_c8(runs) -> Verdict:
-    h = cg.ensemble_inertial(runs)
+LAYER_NAMES = [f"y = {y:g} R" for y in cg.LAYER_Y]
+WALL_LAYER = cg.LAYER_Y.index(1.0)   # the layer centred at y = R, touching the vane
+NEXT_LAYER = cg.LAYER_Y.index(3.0)   # the layer centred at y = 3 R, on the wall layer
+
+
+def _span(values) -> tuple[float, float]:
+    """(smallest, largest) of the finite values; NaNs when there is none."""
+    values = np.array(list(values), dtype=float)
+    values = values[np.isfinite(values)]
+    if not values.size:
+        return float("nan"), float("nan")
+    return float(values.min()), float(values.max())
+
+
+def _median(values) -> float:
+    """Median of the finite values; NaN when there is none."""
+    values = np.asarray(values, dtype=float)
+    values = values[np.isfinite(values)]
+    return float(np.median(values)) if values.size else float("nan")
+
+
+def layer_thirds(runs, method: cg.Method):
+    """Per layer, the medians of the ensemble-mean I over the first and the last third of the
+    layer's record (its snapshots with a finite I), and the record's Ωt span (rad); NaNs for a
+    layer without a record."""
+    h = cg.ensemble_inertial(runs, method)
     I = cg.finite_mean(h["I"], axis=0)                     # ensemble mean [K, layers]
     theta = h["theta"][0]
     early, late, spans = [], [], []
     for i in range(I.shape[1]):
         finite = np.nonzero(np.isfinite(I[:, i]))[0]
+        if not finite.size:
+            early.append(float("nan"))
+            late.append(float("nan"))
+            spans.append((float("nan"), float("nan")))
+            continue
         third = max(len(finite) // 3, 1)
         early.append(float(np.median(I[finite[:third], i])))
         late.append(float(np.median(I[finite[-third:], i])))
         spans.append((float(theta[finite[0]]), float(theta[finite[-1]])))
-    late_level = float(np.median(late))
+    return early, late, spans
+
+
+def inertial_table(runs) -> dict:
+    """layer_thirds at every choice of cg.inertial_methods(): {Method: (early, late, spans)}."""
+    return {m: layer_thirds(runs, m) for m in cg.inertial_methods()}
+
+
+def check_c8(runs) -> Verdict:
+    table = inertial_table(runs)
+    decreasing = {m: [l < e for e, l in zip(early, late)] for m, (early, late, _) in table.items()}
+    level = {m: _median(late) for m, (_, late, _) in table.items()}
+    # "converges towards a value around I ≈ 0.01" (§3.2): the late medians (median over the
+    # layers) within a factor 3 of 0.01.
+    near = {m: 0.01 / 3 <= v <= 0.03 for m, v in level.items()}
     parts = {
         # "The inertial number I decreases as a function of time" (§3.2): in every layer, the
         # median over the last third of its record below that over the first third.
-        "I decreases in every layer (late median < early median)":
-            all(l < e for e, l in zip(early, late)),
-        # "converges towards a value around I ≈ 0.01" (§3.2): the late medians (median over the
-        # layers) within a factor 3 of 0.01.
-        "late I within 0.01 × 3^±1": 0.01 / 3 <= late_level <= 0.03,
+        "I decreases in every layer (late median < early median), at every choice":
+            all(all(d) for d in decreasing.values()),
+        "late I within 0.01 × 3^±1, at every choice": all(near.values()),
     }
-    layers = [f"y = {y:g} R" for y in cg.LAYER_Y]
-    numbers = {"early I (median, first third) per layer": dict(zip(layers, early)),
-               "late I (median, last third) per layer": dict(zip(layers, late)),
-               "late I, median over layers": late_level,
-               "Ωt span of each layer's record (rad)": dict(zip(layers, spans))}
+    default = table[cg.DEFAULT]
+    numbers = {
+        "choices": len(table),
+        "choices vary": f"windows ±{min(cg.WINDOWS):g}–{max(cg.WINDOWS):g} R × signed I or |I| "
+                        "× with or without t = 0",
+        "choices where C8 holds (both statements)":
+            [m.label for m in table if all(decreasing[m]) and near[m]],
+        "choices where I decreases in every layer":
+            [m.label for m, d in decreasing.items() if all(d)],
+        "choices where I decreases, per layer (signed I, |I|)": {
+            layer: tuple(sum(d[i] for m, d in decreasing.items() if m.absolute_I is absolute)
+                         for absolute in (False, True))
+            for i, layer in enumerate(LAYER_NAMES)},
+        "choices where late I is within 0.01 × 3^±1": [m.label for m, ok in near.items() if ok],
+        "late I (median over layers), range over the choices (signed I, |I|)":
+            tuple(_span(v for m, v in level.items() if m.absolute_I is absolute)
+                  for absolute in (False, True)),
+        "early I (median, first third) per layer, range over the choices":
+            {layer: _span(t[0][i] for t in table.values()) for i, layer in enumerate(LAYER_NAMES)},
+        "late I (median, last third) per layer, range over the choices":
+            {layer: _span(t[1][i] for t in table.values()) for i, layer in enumerate(LAYER_NAMES)},
+        "late I at y = 3 R per window half-height (R), signed I, with t = 0":
+            {m.window: t[1][NEXT_LAYER] for m, t in table.items()
+             if not m.absolute_I and m.with_t0},
+        "late I (median over layers) per choice": {m.label: v for m, v in level.items()},
+        f"early, late I per layer at the figure's choice ({cg.DEFAULT.label})":
+            {layer: (default[0][i], default[1][i]) for i, layer in enumerate(LAYER_NAMES)},
+        "Ωt span of each layer's record (rad), figure's choice": dict(zip(LAYER_NAMES, default[2])),
+    }
     return Verdict("C8", all(parts.values()), numbers, parts)
 
 
-def gradient_ratio(runs):
-    """Median over the record of (∂Vx/∂x)/(∂Vx/∂y), both averaged over the ensemble and the
-    layers at each snapshot."""
+def check_wall_inertial_number(runs) -> Verdict:
+    """Beside C8, what holds at every choice: I in the wall layer (y = R) stays ≈ 0.05."""
+    table = inertial_table(runs)
+    wall = {m.label: (early[WALL_LAYER], late[WALL_LAYER]) for m, (early, late, _) in table.items()}
+    values = [v for pair in wall.values() for v in pair]
+    parts = {
+        # "≈ 0.05": within a factor 2, so that it stays apart from the paper's 0.01 (C8 allows
+        # a factor 3 about 0.01, up to 0.03). Both thirds of the record, at every choice.
+        "I at y = R within 0.05 × 2^±1 in the first and the last third, at every choice":
+            all(0.025 <= v <= 0.1 for v in values),
+    }
+    numbers = {"I at y = R, first and last thirds, range over the choices": _span(values),
+               "I at y = R (first third, last third) per choice": wall}
+    numbers.update(wall_layer_fields(runs))
+    return Verdict("wall I", all(parts.values()), numbers, parts)
+
+
+def wall_layer_fields(runs) -> dict:
+    """What I at y = R is made of (Eq. 2), at the figure's choice: the medians, over the first
+    and the last third of the layer's record (as in layer_thirds), of the ensemble means of
+    ∂Vx/∂y / Ω, Vx / (Ω x) and h − y (in R)."""
     h = cg.ensemble_inertial(runs)
-    with np.errstate(invalid="ignore", divide="ignore"):
-        traction = cg.finite_mean(cg.finite_mean(h["dVx_dx"], axis=0), axis=1)
-        shear = cg.finite_mean(cg.finite_mean(h["dVx_dy"], axis=0), axis=1)
-        ratio = traction / shear
+    data = runs[0][1]
+    R, omega = data.radius, data.omega
+    record = np.nonzero(np.isfinite(cg.finite_mean(h["I"], axis=0)[:, WALL_LAYER]))[0]
+    third = max(len(record) // 3, 1)   # an empty record gives NaNs
+    series = {"∂Vx/∂y over Ω": h["dVx_dy"] / omega,
+              "Vx over Ωx": h["Vx"] / (omega * cg.SLAB_X * R),
+              "h − y (R)": h["h"] / R - cg.LAYER_Y[WALL_LAYER]}
+    out = {}
+    for name, values in series.items():
+        mean = cg.finite_mean(values[:, :, WALL_LAYER], axis=0)[record]
+        out[f"y = R, {name} (first third, last third), figure's choice"] = (
+            _median(mean[:third]), _median(mean[-third:]))
+    return out
+
+
+def gradient_ratio(runs, method: cg.Method = cg.DEFAULT):
+    """Median over the snapshots `method` reads of (∂Vx/∂x)/(∂Vx/∂y), both rates averaged over
+    the ensemble and the layers at each snapshot, and the medians of the two rates (1/s) over
+    the same snapshots."""
+    ratio, traction, shear = cg.traction_shear_ratio(cg.ensemble_inertial(runs, method))
     ok = np.isfinite(ratio)
-    return float(np.median(ratio[ok])) if ok.any() else float("nan"), \
-        float(np.median(traction[ok])) if ok.any() else float("nan"), \
-        float(np.median(shear[ok])) if ok.any() else float("nan")
+    if not ok.any():
+        return float("nan"), float("nan"), float("nan")
+    return float(np.median(ratio[ok])), float(np.median(traction[ok])), float(np.median(shear[ok]))
+
+
+def ratio_table(runs) -> dict:
+    """gradient_ratio at every choice of cg.ratio_methods() and every Ω of the runs:
+    {Method: {rpm: (ratio, ∂Vx/∂x, ∂Vx/∂y)}}."""
+    rpms = sorted({r.value("vane.rpm") for r, _ in runs})
+    by_rpm = {rpm: [rd for rd in runs if rd[0].value("vane.rpm") == rpm] for rpm in rpms}
+    return {m: {rpm: gradient_ratio(by_rpm[rpm], m) for rpm in rpms} for m in cg.ratio_methods()}
+
+
+def _ratio_group(method: cg.Method) -> str:
+    gradient = ("∂Vx/∂y averaged over the layers" if method.gradient == cg.LAYERS
+                else "one plane over the depth")
+    passage = ("whole record" if method.passage == cg.WHOLE_RECORD
+               else f"Ωt ∈ [{method.passage[0]:g}, {method.passage[1]:g})")
+    return f"{gradient}, {passage}"
 
 
 def check_c9(runs) -> Verdict:
-    by_rpm = {}
-    for rpm in sorted({r.value("vane.rpm") for r, _ in runs}):
-        by_rpm[rpm] = gradient_ratio([rd for rd in runs if rd[0].value("vane.rpm") == rpm])
-    fast = {rpm: v for rpm, v in by_rpm.items() if rpm > 600}
+    table = ratio_table(runs)
+    rpms = sorted(next(iter(table.values())))
+    fast = [rpm for rpm in rpms if rpm > 600]
+    above = {m: bool(fast) and all(row[rpm][0] > 5 for rpm in fast) for m, row in table.items()}
     # "for values of Ω over 600 rpm, the ratio of the two gradients is above 5" (§3.2).
-    parts = {"(∂Vx/∂x)/(∂Vx/∂y) > 5 at every Ω > 600 rpm":
-             bool(fast) and all(v[0] > 5 for v in fast.values())}
-    numbers = {"median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per rpm": by_rpm}
+    parts = {"(∂Vx/∂x)/(∂Vx/∂y) > 5 at every Ω > 600 rpm, at every choice": all(above.values())}
+    omega = {rpm: rpm * 2 * np.pi / 60 for rpm in rpms}   # rad/s
+    groups: dict = {}
+    for m, row in table.items():
+        groups.setdefault(_ratio_group(m), []).append(row)
+    numbers = {
+        "choices": len(table),
+        "choices vary": f"∂Vx/∂y averaged over the layers (windows ±{min(cg.WINDOWS):g}–"
+                        f"{max(cg.WINDOWS):g} R) or one plane over the depth × the whole "
+                        "record with or without t = 0, or Ωt ∈ "
+                        f"[{cg.MID_PASSAGE[0]:g}, {cg.MID_PASSAGE[1]:g})",
+        "choices where the ratio > 5 at every Ω > 600 rpm":
+            [m.label for m, ok in above.items() if ok],
+        "ratio per rpm, range over the choices":
+            {rpm: _span(row[rpm][0] for row in table.values()) for rpm in rpms},
+        "ratio per rpm, range by gradient and snapshots":
+            {group: {rpm: _span(row[rpm][0] for row in rows) for rpm in rpms}
+             for group, rows in groups.items()},
+        "∂Vx/∂x over Ω per rpm, range over the choices":
+            {rpm: _span(row[rpm][1] / omega[rpm] for row in table.values()) for rpm in rpms},
+        "∂Vx/∂y over Ω per rpm, range over the choices":
+            {rpm: _span(row[rpm][2] / omega[rpm] for row in table.values()) for rpm in rpms},
+        "median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per choice and rpm":
+            {m.label: row for m, row in table.items()},
+    }
     return Verdict("C9", all(parts.values()), numbers, parts)
+
+
+RATIO_GROWTH_LIMIT = 1.1   # "does not grow": at most 10 % larger at the larger Ω
+
+
+def check_ratio_flat_in_omega(runs) -> Verdict:
+    """Beside C9, what holds at every choice: the ratio does not grow with Ω."""
+    table = ratio_table(runs)
+    rpms = sorted(next(iter(table.values())))
+    low, high = rpms[0], rpms[-1]
+    growth = {m.label: row[high][0] / row[low][0] for m, row in table.items()}
+    parts = {
+        # The paper's "for values of Ω over 600 rpm" implies a ratio that grows with Ω. Growth
+        # as Ω^½ would make it 18 % larger at 700 than at 500 rpm; "does not grow" is read as at
+        # most 10 % larger, at every choice.
+        f"ratio at {high:g} rpm ≤ {RATIO_GROWTH_LIMIT:g} × at {low:g} rpm, at every choice":
+            len(rpms) > 1 and all(g <= RATIO_GROWTH_LIMIT for g in growth.values()),
+    }
+    numbers = {"rotation rates compared (rpm)": (low, high),
+               "ratio at the larger Ω / at the smaller, range over the choices":
+                   _span(growth.values()),
+               "ratio at the larger Ω / at the smaller, per choice": growth}
+    return Verdict("ratio-Ω", all(parts.values()), numbers, parts)
 
 
 # ----------------------------------------------------------------------------- C10 (fig. 6)

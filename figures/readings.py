@@ -13,10 +13,16 @@ CAPTIONS = {
              "(10 R wide), in layers centred at y = R … 7 R, mean of the packings. Gradients are "
              "least-squares fits over the beads within ±2 R of each layer centre; points are "
              "dropped where the window holds fewer than 10 beads, spans less than R/2, or lies "
-             "within 2 R of the top of the flow h.",
+             "within 2 R of the top of the flow h. The first point, t = 0, is the packing at "
+             "rest in the lab frame (Vx = Ωy in the vane frame) before the flow forms. C8 is "
+             "read at every window from ±1.5 to ±2.5 R, on I and on |I|, with and without "
+             "that point (figures/coarse_graining.py).",
     "fig04": "(a, b) The inertial numbers J = (∂Vy/∂y) R √(π/(3xΩ²(h − y))) and "
              "J' = (∂Vx/∂x) R √(π/(3ΩVx(h − y))) on the same slab; (c) the ratio of the traction "
-             "rate ∂Vx/∂x to the shear rate ∂Vx/∂y, averaged over the layers, at 500 and 700 rpm.",
+             "rate ∂Vx/∂x to the shear rate ∂Vx/∂y, both averaged over the packings and the layers "
+             "(±2 R windows), at 500 and 700 rpm. C9 is read as well on windows from ±1.5 to "
+             "±2.5 R, on one plane fitted over the whole depth, without the t = 0 point and "
+             "over the mid-passage Ωt ∈ [1, 2) (figures/coarse_graining.py).",
     "fig05": "Effective friction Σ|T|/ΣN over the bead-vane contacts of the probe "
              "(x ∈ [40 R, 60 R], z ∈ [3 R, 23 R]) in 1 ms blocks, one packing per μ; the legend "
              "gives, relative to the mean, the standard deviation, the largest excursion and the "
@@ -135,34 +141,76 @@ def _c4(n, net=None):
         "rolling beads (see C1).")
 
 
+def _range(pair, digits: int = 3) -> str:
+    """'lo–hi' (or 'lo to hi' when lo is negative), one number when both round alike."""
+    lo, hi = (f"{v:.{digits}f}" for v in pair)
+    if lo == hi:
+        return lo
+    return f"{lo} to {hi}" if pair[0] < 0 else f"{lo}–{hi}"
+
+
+def _choices(labels) -> str:
+    return "; ".join(labels) if labels else "none"
+
+
 def _c8(n):
-    early = n["early I (median, first third) per layer"]
-    late = n["late I (median, last third) per layer"]
-    rising = [layer for layer in early if late[layer] >= early[layer]]
-    falling = [layer for layer in early if late[layer] < early[layer]]
-    text = (f"I stays of order 0.01-0.05 (late medians {', '.join(f'{k}: {v:.3f}' for k, v in late.items())}). "
-            f"It does not decrease in {', '.join(rising)}")
-    if falling:
-        text += f" (it does in {', '.join(falling)})"
-    return text + (
-        ". In the first layers the shear rate ∂Vx/∂y, set by the friction of the vane, stays a "
-        "fixed fraction of Ω (fig. 4c) while the flow thins out (h falls from 23 R to a few R): "
-        "the confinement depth h − y under the root shrinks, and I rises. The paper's steady "
-        "decrease to 0.01 is not reproduced over the passage of the flow read here "
-        "(Ωt up to about 2.8 rad, 0.053 s; its caption's 't = 0.015 s' may be a shorter window).")
+    count, half = n["choices"], n["choices"] // 2
+    signed, absolute = n["late I (median over layers), range over the choices (signed I, |I|)"]
+    near = n["choices where late I is within 0.01 × 3^±1"]
+    others = "above it at the others" if min(signed[0], absolute[0]) > 0.01 / 3 else \
+        "outside it at the others"
+    per_layer = "; ".join(f"{layer}: {a} and {b}" for layer, (a, b) in
+                          n["choices where I decreases, per layer (signed I, |I|)"].items())
+    early = n["early I (median, first third) per layer, range over the choices"]
+    upper = ", ".join(f"{layer}: {_range(v)}" for layer, v in list(early.items())[2:])
+    next_layer = n["late I at y = 3 R per window half-height (R), signed I, with t = 0"]
+    span = n["Ωt span of each layer's record (rad), figure's choice"]
+    return (
+        f"Over the {count} choices of the method ({n['choices vary']}; the paper gives none), "
+        f"C8 holds at: {_choices(n['choices where C8 holds (both statements)'])}. In the last "
+        f"third of the record I (median over the layers) is {_range(signed)} signed and "
+        f"{_range(absolute)} as |I|: within a factor 3 of the paper's 0.01 at {len(near)} of "
+        f"the {count} choices, {others}. It decreases in every layer at: "
+        f"{_choices(n['choices where I decreases in every layer'])}. The number of choices "
+        f"where it decreases, per layer, of {half} signed and {half} as |I|: {per_layer}. "
+        "During the impact of the vane the signed I of the upper layers swings through 0, so "
+        f"their early medians are near 0 or below (early I over the choices, {upper}); read "
+        "as |I|, they decrease at more choices (the counts above). The window around "
+        "y = 3 R reaches the wall layer (centres at y ≈ R; it slips on the second) at a "
+        "half-height of 2 R, and its late I jumps with it ("
+        + ", ".join(f"±{w:g} R: {v:.3f}" for w, v in next_layer.items())
+        + "). What holds at every choice, checked on its own above: I in the wall layer stays "
+        "≈ 0.05, not 0.01. The passage read here is Ωt up to "
+        f"{max(hi for _, hi in span.values()):.1f} rad (the paper's caption's 't = 0.015 s' "
+        "may be a shorter window).")
 
 
 def _c9(n):
-    table = n["median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per rpm"]
-    parts = "; ".join(f"{rpm:g} rpm: ratio {r:.1f} (∂Vx/∂x = {tx:.0f} 1/s = {tx / (rpm * 0.10472):.2f} Ω, "
-                      f"∂Vx/∂y = {sy:.0f} 1/s)" for rpm, (r, tx, sy) in table.items())
+    ranges = n["ratio per rpm, range over the choices"]
+
+    def at(table, unit=""):
+        return ", ".join(f"{_range(table[rpm], 2)}{unit} at {rpm:g} rpm" for rpm in ranges)
+
+    by_group = "; ".join(f"{group}: {at(values)}" for group, values in
+                         n["ratio per rpm, range by gradient and snapshots"].items())
     return (
-        f"The flow is indeed traction-dominated, but by a factor about 2, not 5 ({parts}). Both "
-        "rates scale with Ω: the radial stretching ∂Vx/∂x is close to λΩ, λ = √(1 + μ²) − μ = "
-        "0.905 the growth rate of a bead sliding out at μ = 0.1 (x ∝ e^{λΩt}), and the shear "
-        "across the layers is another fixed fraction of Ω. With gravity and the contact time "
-        "negligible against 1/Ω, nothing else sets a time scale, so the ratio cannot grow with Ω "
-        "as the paper's 'above 600 rpm' implies.")
+        "The flow is traction-dominated, by a factor that depends on the method more than on "
+        f"Ω. Over the {n['choices']} choices of the method ({n['choices vary']}; the paper gives "
+        f"none) the ratio is {at(ranges)}; by estimate, {by_group}. A window that holds the "
+        "wall layer and the next (every window around y = R, and those around 3 R from ±2 R "
+        "on) measures the slip between them as shear, "
+        "which raises ∂Vx/∂y and lowers the ratio; one plane over the whole depth spreads that "
+        "slip over the depth; the mid-passage leaves out the impact and the thinning tail of "
+        "the flow. Above 5 at every Ω > 600 rpm at: "
+        f"{_choices(n['choices where the ratio > 5 at every Ω > 600 rpm'])}. What holds at "
+        "every choice, checked on its own above: the ratio does not grow with Ω. Both rates "
+        "scale with Ω: ∂Vx/∂x = "
+        f"{at(n['∂Vx/∂x over Ω per rpm, range over the choices'], ' Ω')}, close to λΩ, "
+        "λ = √(1 + μ²) − μ = 0.905 the growth rate of a bead sliding out at μ = 0.1 "
+        "(x ∝ e^{λΩt}), and ∂Vx/∂y = "
+        f"{at(n['∂Vx/∂y over Ω per rpm, range over the choices'], ' Ω')}. With gravity and "
+        "the contact time negligible against 1/Ω, nothing else sets a time scale, so the "
+        "ratio cannot grow with Ω as the paper's 'above 600 rpm' implies.")
 
 
 def _c6(n):

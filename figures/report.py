@@ -68,12 +68,39 @@ KEY_NUMBERS = {
                      f"{n['largest spread between bins']:.2f}"),
     "C7": lambda n: (f"saturated (Ef + Er)/W = {fmt(list(n['saturated (Ef + Er)/W per Ω'].values()))} "
                      f"over Ω; blocked Ef grows ×{min(n['blocked Ef(largest μ)/Ef(0.4) per Ω'].values()):.2f}"),
-    "C8": lambda n: f"late I (median over layers) = {n['late I, median over layers']:.3f}",
-    "C9": lambda n: "ratio " + ", ".join(
-        f"{v[0]:.1f} at {rpm:g} rpm"
-        for rpm, v in n["median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per rpm"].items()),
+    "C8": lambda n: (
+        "late I (median over layers) "
+        + fmt_range(*n["late I (median over layers), range over the choices (signed I, |I|)"])
+        + f" over {n['choices']} choices of the method; decreasing in every layer at "
+        f"{len(n['choices where I decreases in every layer'])} of them"),
+    "C9": lambda n: (
+        "ratio " + ", ".join(f"{fmt_range(v, digits=2)} at {rpm:g} rpm"
+                             for rpm, v in n["ratio per rpm, range over the choices"].items())
+        + f" over {n['choices']} choices of the method; > 5 above 600 rpm at "
+        f"{len(n['choices where the ratio > 5 at every Ω > 600 rpm'])} of them"),
     "C10": lambda n: (f"first layer {n['first layer: beads, mean Rθ̇ (m/s)'][1]:+.2f} m/s, "
                       f"changing layer {n['changing layer: beads, mean Rθ̇ before arrival (m/s)'][1]:+.2f} m/s"),
+}
+
+
+def fmt_range(*pairs, digits: int = 3) -> str:
+    """'lo–hi' over the (lo, hi) pairs given."""
+    lo, hi = min(p[0] for p in pairs), max(p[1] for p in pairs)
+    return f"{lo:.{digits}f}–{hi:.{digits}f}"
+
+
+# What the model gives beside a claim at every choice of the method, checked on the claim's runs
+COMPANIONS = {"C8": claims.check_wall_inertial_number, "C9": claims.check_ratio_flat_in_omega}
+
+# (what was measured, the statement in a few words)
+COMPANION_KEY_NUMBERS = {
+    "wall I": lambda n: (
+        "I at y = R "
+        + fmt_range(n["I at y = R, first and last thirds, range over the choices"]), "≈ 0.05"),
+    "ratio-Ω": lambda n: (
+        "ratio at {1:g} / at {0:g} rpm ".format(*n["rotation rates compared (rpm)"])
+        + fmt_range(n["ratio at the larger Ω / at the smaller, range over the choices"],
+                    digits=2), "does not grow with Ω"),
 }
 
 
@@ -115,13 +142,28 @@ def net_section(net, missing: str) -> list[str]:
     return lines + [""]
 
 
+def companion_section(companion) -> list[str]:
+    """Lines of what holds at every choice of the method, under C8 or C9 (not part of the
+    claim's verdict)."""
+    lines = [f"#### What holds at every choice of the method: {companion.text}", "",
+             "Not a claim of the paper and not part of the verdict above: what the model gives "
+             "whatever the choice (tolerances in `figures/claims.py`; tested in "
+             f"`tests/python/test_claims.py`): {verdict_word(companion)}.", ""]
+    lines += [f"- {'✔' if ok else '✘'} {part}" for part, ok in companion.parts.items()]
+    lines += ["", "Measured:", ""]
+    lines += [f"- {name}: {fmt(value)}" for name, value in companion.numbers.items()]
+    return lines + [""]
+
+
 def main():
-    verdicts = {}
+    verdicts, companions = {}, {}
     for claim, (figure, check) in CHECKS.items():
         runs = vd.figure_runs(figure)
         if claim == "C3":   # fig. 5's claim, judged over all packings of the fig. 8 sweep
             runs = [rd for rd in runs if rd[0].value("run.rotations") is True]
         verdicts[claim] = check(runs)
+        if claim in COMPANIONS:
+            companions[claim] = COMPANIONS[claim](runs)
     net, missing = None, ""
     try:
         net = claims.check_net_saturation(vd.figure_runs("fig08"))
@@ -151,6 +193,11 @@ def main():
         measured = KEY_NUMBERS[claim](v.numbers)
         if net is not None and claim in ("C1", "C4"):
             measured += net_key_numbers(net, v)
+        if claim in companions:
+            c = companions[claim]
+            numbers, statement = COMPANION_KEY_NUMBERS[c.claim](c.numbers)
+            measured += (f"; {numbers} at every choice ({statement}: "
+                         f"{'holds' if c.holds else 'does not hold'})")
         cells = [claim, v.text, verdict_word(v), measured]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
@@ -172,6 +219,8 @@ def main():
             lines.append("")
             if claim == "C1":
                 lines += net_section(net, missing)
+            if claim in companions:
+                lines += companion_section(companions[claim])
             text = readings.reading(claim, v, net)
             if text:
                 lines += [f"Reading: {text}", ""]

@@ -3,7 +3,7 @@
 The reduced sweep takes fewer points of the same experiment files (same physics, same run ids),
 so runs already made by `make figures` are reused from build/runs/ and the ones made here serve
 the figures too. A run is (re)made when its file is missing or older than the engine or its
-experiment files. About 38 runs: some 3-5 minutes on 2 cores when none exists.
+experiment files. About 46 runs: some 4-6 minutes on 2 cores when none exists.
 
 The tolerance of each statement and the sentence of the paper it comes from are written beside
 it in figures/claims.py. A claim the model does not reproduce is an expected failure (strict)
@@ -35,7 +35,9 @@ REDUCED = {
     "fig10": {"contact.kt": [7500.0, 75000.0], "particles.seed": [1, 2, 3]},  # t(2 dof) = 4.3
     "fig12": {"contact.mu_wall": [0.1, 0.4, 0.8], "vane.rpm": [500, 700],
               "run.rotations": [True, False]},
-    "fig03": {"vane.rpm": [500, 700], "particles.seed": [1]},
+    # all 5 packings: one packing alone is too noisy to compare 500 and 700 rpm (the quotient
+    # of its gradient ratios at 700 and 500 rpm spans 0.5-1.6 over the packings and choices)
+    "fig03": {"vane.rpm": [500, 700], "particles.seed": [1, 2, 3, 4, 5]},
     "fig06": {"contact.mu_wall": [0.1, 0.8]},
 }
 
@@ -150,21 +152,51 @@ def test_c7_dissipation_saturates_independently_of_omega(runs):
     assert v.holds, explain(v)
 
 
+def fig03_at(runs_, rpm):
+    return [rd for rd in runs_ if rd[0].value("vane.rpm") == rpm]
+
+
 @pytest.mark.xfail(strict=True, reason=(
-    "C8 not reproduced: I stays of order 0.01-0.05 over Ωt ≈ 0-2.8 rad and does not decrease "
-    "in the first layers (y = R: about 0.045 early, 0.05 late; y = 3 R rises too): the shear "
-    "rate scales with Ω while the flow thins, so the depth h − y under the root shrinks."))
+    "C8 not reproduced at any of the 20 choices of the method (windows ±1.5-2.5 R, signed I or "
+    "|I|, with or without t = 0; 500 rpm, 5 packings): I decreases in every layer at none (the "
+    "wall layer y = R stays at 0.034-0.054; y = 3 R rises at 18 of 20); the late I (median over "
+    "the layers) is 0.021-0.036, within a factor 3 of 0.01 at 12 choices. The shear rate at the "
+    "wall stays a fixed fraction of Ω while Vx(h − y) changes little as the flow thins."))
 def test_c8_inertial_number_decreases_to_001(runs):
-    v = claims.check_c8([rd for rd in runs["fig03"] if rd[0].value("vane.rpm") == 500])
+    v = claims.check_c8(fig03_at(runs["fig03"], 500))
+    assert v.holds, explain(v)
+
+
+def test_wall_inertial_number_stays_near_005(runs):
+    """Beside C8, whatever the method's choice: I in the wall layer (y = R, 500 rpm, 5 packings)
+    stays ≈ 0.05 in the first and the last third of its record (measured: 0.034-0.054)."""
+    v = claims.check_wall_inertial_number(fig03_at(runs["fig03"], 500))
+    assert len(v.numbers["I at y = R (first third, last third) per choice"]) == 20, explain(v)
+    lo, hi = v.numbers["I at y = R, first and last thirds, range over the choices"]
+    assert 0.025 <= lo and hi <= 0.1, explain(v)
     assert v.holds, explain(v)
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C9 not reproduced: (∂Vx/∂x)/(∂Vx/∂y) ≈ 2.2-2.4 at both 500 and 700 rpm (∂Vx/∂x ≈ 0.88 Ω, "
-    "close to the sliding growth rate λΩ = 0.905 Ω of μ = 0.1; ∂Vx/∂y ≈ 0.38 Ω): both rates "
-    "scale with Ω, so their ratio cannot grow past 5 above 600 rpm."))
+    "C9 not reproduced at any of the 18 choices of the method (∂Vx/∂y averaged over the layer "
+    "windows ±1.5-2.5 R or one plane over the depth; whole record with or without t = 0, or "
+    "Ωt ∈ [1, 2); 5 packings): (∂Vx/∂x)/(∂Vx/∂y) is 2.4-5.9 at 500 rpm and 2.2-4.9 at 700 rpm, "
+    "smaller at 700 rpm at every choice (2.2-2.4 with the figure's ±2 R windows, 3.2-4.0 with "
+    "one plane over the depth, 4.9-5.9 with that plane over the mid-passage). Both rates "
+    "scale with Ω (∂Vx/∂x ≈ 0.86-0.92 Ω, close to λΩ = 0.905 Ω for μ = 0.1), so the ratio "
+    "cannot grow past 5 above 600 rpm."))
 def test_c9_traction_over_shear_above_5_beyond_600_rpm(runs):
     v = claims.check_c9(runs["fig03"])
+    assert v.holds, explain(v)
+
+
+def test_gradient_ratio_does_not_grow_with_omega(runs):
+    """Beside C9, whatever the method's choice: the ratio at 700 rpm is at most 1.1 times that
+    at 500 rpm (5 packings each; measured: 0.70-0.95 times)."""
+    v = claims.check_ratio_flat_in_omega(runs["fig03"])
+    assert v.numbers["rotation rates compared (rpm)"] == (500, 700), explain(v)
+    growth = v.numbers["ratio at the larger Ω / at the smaller, per choice"]
+    assert len(growth) == 18 and max(growth.values()) <= 1.1, explain(v)
     assert v.holds, explain(v)
 
 
