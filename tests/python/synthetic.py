@@ -1,10 +1,12 @@
 """Synthetic run files in the layout of docs/output-format.md, for testing the figure scripts
 without the engine. The numbers follow simple made-up laws (they are not physics): μeff = min(μ,
 0.3) with rotations free, = μ blocked, and the vector sum of T points (−0.98, −0.1) × Σ|T| (so
-|ΣT|/ΣN = 0.985 μeff); beads move out as x0 e^{λΩt} with a shear in y."""
+|ΣT|/ΣN = 0.985 μeff); beads move out as x0 e^{λΩt} with a shear in y. WallSlipField is a slab
+of beads with known velocity gradients and a slipping wall layer, for the coarse-graining."""
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
 import h5py
 import numpy as np
@@ -129,3 +131,92 @@ def _write_snapshots(f, p, rng, beads, end_time, omega, lam, rs, free):
     g["spin"] = spin
     g["on_vane"] = on_vane
     g["left_vane"] = left
+
+
+# ------------------------------------------------ a slab of beads with a slipping wall layer
+
+@dataclass(frozen=True)
+class WallSlipField:
+    """Beads across the slab of figs 3 and 4 (SPEC §4) with a velocity field of known
+    gradients and a slip between the wall layer and the next:
+
+        Vx = vx0 + dvx_dx (x − x0) + dvx_dy (y − y_wall) + slip [bead above the wall layer]
+        Vy = dvy_dy (y − y_wall),  Vz = 0
+
+    The wall layer lies at y_wall, just under R (its beads press on the vane); the layers above
+    it at upper_y, equally spaced from 2.62 R (a bead resting on the wall layer). Every layer
+    holds the same (x, z) lattice, centred on x0, so that over any set of whole layers y is
+    uncorrelated with x and z and a least-squares plane's ∂Vx/∂y is Cov(y, Vx)/Var(y). The
+    lattice is a sampling of the field, not a packing (its points are closer than 2 R). No
+    level lies on the edge of a window y_c ± w R for y_c and w multiples of R/4. Beads outside
+    the slab (|x − x0| > 5 R) move with unrelated velocities."""
+    radius: float = 0.003               # m
+    x0_in_R: float = 33.0
+    wall_y_in_R: float = 0.98
+    upper_first_in_R: float = 2.62
+    upper_step_in_R: float = 0.6
+    upper_count: int = 16               # 2.62 R … 11.62 R
+    vx0: float = 1.0                    # m/s
+    dvx_dx: float = 45.0                # 1/s
+    dvx_dy: float = 6.0                 # 1/s
+    slip: float = 0.08                  # m/s
+    dvy_dy: float = -20.0               # 1/s
+
+    @property
+    def upper_y_in_R(self) -> np.ndarray:
+        return self.upper_first_in_R + self.upper_step_in_R * np.arange(self.upper_count)
+
+    @property
+    def levels_in_R(self) -> np.ndarray:
+        return np.concatenate([[self.wall_y_in_R], self.upper_y_in_R])
+
+    def positions(self) -> np.ndarray:
+        """[N, 3] vane-frame positions (m): the lattice in the slab, then beads outside it."""
+        R = self.radius
+        xs = (self.x0_in_R + np.arange(-4.5, 4.6, 1.0)) * R
+        zs = np.arange(0.0, 26.0, 2.5) * R
+        x, y, z = np.meshgrid(xs, self.levels_in_R * R, zs, indexing="ij")
+        inside = np.column_stack([x.ravel(), y.ravel(), z.ravel()])
+        outside = inside[::3] + np.array([12 * R, 0.0, 0.0])
+        outside[::2, 0] -= 24 * R
+        return np.vstack([inside, outside])
+
+    def in_slab(self, positions) -> np.ndarray:
+        return np.abs(positions[:, 0] - self.x0_in_R * self.radius) <= 5 * self.radius
+
+    def velocities(self, positions, sign: float = 1.0) -> np.ndarray:
+        """[N, 3] vane-frame velocities (m/s) of the field; `sign` = −1 reverses the y-dependent
+        part of Vx (shear and slip), as the impact of the vane does for a moment. Beads outside
+        the slab get a large shear of the other sign."""
+        R = self.radius
+        x, y = positions[:, 0], positions[:, 1]
+        above = y > self.wall_y_in_R * R + 1e-9
+        vx = (self.vx0 + self.dvx_dx * (x - self.x0_in_R * R)
+              + sign * (self.dvx_dy * (y - self.wall_y_in_R * R) + self.slip * above))
+        vy = self.dvy_dy * (y - self.wall_y_in_R * R)
+        vx = np.where(self.in_slab(positions), vx, -500.0 * y)
+        return np.column_stack([vx, vy, np.zeros(len(positions))])
+
+
+def write_wall_slip_run(path, field: WallSlipField, thetas, omega: float, reversed_at=()):
+    """A run file holding snapshots of `field` at the angular displacements `thetas` (rad):
+    at Ωt = 0 the beads at rest in the lab frame (vane-frame velocity (Ωy, −Ωx, 0)), at the
+    others the field, its y-dependent part reversed at the indices in `reversed_at`."""
+    position = field.positions()
+    velocity = []
+    for k, theta in enumerate(thetas):
+        if theta == 0:
+            velocity.append(np.column_stack([omega * position[:, 1], -omega * position[:, 0],
+                                             np.zeros(len(position))]))
+        else:
+            velocity.append(field.velocities(position, -1.0 if k in reversed_at else 1.0))
+    K, N = len(thetas), len(position)
+    with h5py.File(path, "w") as f:
+        f.attrs["particles.radius"] = field.radius
+        f.attrs["omega"] = omega
+        f.create_group("series")
+        g = f.create_group("snapshots")
+        g["time"] = np.asarray(thetas, dtype=float) / omega
+        g["position"] = np.broadcast_to(position, (K, N, 3))
+        g["velocity"] = np.array(velocity)
+        g["left_vane"] = np.zeros((K, N), dtype=np.int8)
