@@ -3,7 +3,8 @@
 The reduced sweep takes fewer points of the same experiment files (same physics, same run ids),
 so runs already made by `make figures` are reused from build/runs/ and the ones made here serve
 the figures too. A run is (re)made when its file is missing or older than the engine or its
-experiment files. About 46 runs: some 3-5 minutes on 2 cores when none exists (the 10 of fig03 take 33 s of one core).
+experiment files. About 46 runs: some 3-5 minutes on 2 cores when none exists (the 10 of fig03
+take 33 s of one core).
 
 The tolerance of each statement and the sentence of the paper it comes from are written beside
 it in figures/claims.py. A claim the model does not reproduce is an expected failure (strict)
