@@ -8,8 +8,8 @@ the choices that change the numbers are the fields of Method:
   centre y_c (the layers' values averaged where one number is wanted), or DEPTH, one plane
   fitted over the slab's whole depth (every layer then has the same gradient). The first
   layer touches the vane and slips on the second, so a window that holds the wall layer and
-  the next (every window around y = R, and those around y = 3 R of half-height 2 R or more)
-  measures the slip between them as shear.
+  beads of the next (the windows around y = R, and those around y = 3 R from a half-height of
+  2 R) measures the slip between them as shear.
 - window: the half-height of the LAYERS windows, in R (none for DEPTH).
 - absolute_I: |I| in place of the signed I (during the impact the signed I of the upper
   layers swings through 0).

@@ -1,12 +1,14 @@
 """The claim checks on synthetic runs built to follow the paper's fig. 8: μeff = min(μ, 0.3)
 with rotations free, = μ blocked (tests/python/synthetic.py), so C1 and C2 must hold, and the
 knee and the plateau must come out where they were put; likewise the net friction |ΣT⃗|/ΣN,
-0.985 μeff there."""
+0.985 μeff there. C9 and the ratio's dependence on Ω on the wall-slip slab of synthetic.py,
+read at every choice of the coarse-graining."""
 import math
 
 import pytest
 
 import claims
+import coarse_graining as cg
 import readings
 import sweeps
 import vanedem_data as vd
@@ -71,3 +73,77 @@ def test_net_friction_needs_the_vector_sum(tmp_path):
                                ("particles.seed", 1)))
     with pytest.raises(vd.MissingSeries, match="probe_sum_Tx"):
         claims.check_net_saturation([(run, data)])
+
+
+# ------------------------------------------- C9 at every choice, on the wall-slip slab of synthetic
+
+def wall_slip_runs(tmp_path, fields_by_rpm):
+    """fig03-like (Run, RunData) pairs: one synthetic.WallSlipField per rotation rate, its
+    snapshots at Ωt = 0 (at rest in the lab frame), 0.6 … 2.4 rad."""
+    import synthetic
+    pairs = []
+    for rpm, field in fields_by_rpm.items():
+        path = tmp_path / f"rpm={rpm}.h5"
+        synthetic.write_wall_slip_run(path, field, (0.0, 0.6, 1.2, 1.8, 2.4), rpm * math.pi / 30)
+        run = sweeps.Run("fig03", (("particles.seed", 1), ("vane.rpm", rpm)))
+        pairs.append((run, vd.RunData(path)))
+    return pairs
+
+
+def test_c9_holds_when_every_choice_gives_a_ratio_above_5(tmp_path):
+    # no slip: the field is linear, every estimate gives ∂Vx/∂x / ∂Vx/∂y = 45 / 6 = 7.5 (and 0
+    # at t = 0, one snapshot in five, which the median passes over)
+    import synthetic
+    field = synthetic.WallSlipField(slip=0.0)
+    runs = wall_slip_runs(tmp_path, {500: field, 700: field})
+    v = claims.check_c9(runs)
+    assert v.holds, v.numbers
+    assert len(v.numbers["choices where the ratio > 5 at every Ω > 600 rpm"]) == 18
+    for rpm in (500, 700):
+        lo, hi = v.numbers["ratio per rpm, range over the choices"][rpm]
+        assert lo == pytest.approx(7.5, rel=1e-9) and hi == pytest.approx(7.5, rel=1e-9)
+    flat = claims.check_ratio_flat_in_omega(runs)
+    assert flat.holds and flat.numbers[
+        "ratio at the larger Ω / at the smaller, range over the choices"] == pytest.approx((1, 1))
+
+
+def test_c9_fails_when_the_slip_brings_some_choice_under_5(tmp_path):
+    # the default slip: from ±1.75 R on the window around y = R holds the wall layer and the
+    # next and takes the slip for shear, so the layers' mean ∂Vx/∂y brings the ratio under 5
+    # (with ±2 R, 45 / 10.07 = 4.47: test_coarse_graining gives the formula); the ±1.5 R
+    # window there holds the wall layer alone (no gradient) and the one plane spreads the slip
+    # over the depth (45 / 6.98 = 6.45): those 6 choices stay above 5
+    import synthetic
+    field = synthetic.WallSlipField()
+    v = claims.check_c9(wall_slip_runs(tmp_path, {500: field, 700: field}))
+    above = v.numbers["choices where the ratio > 5 at every Ω > 600 rpm"]
+    assert not v.holds
+    assert sorted(above) == sorted(m.label for m in cg.ratio_methods()
+                                   if m.window == 1.5 or m.gradient == cg.DEPTH)
+
+
+def test_a_ratio_that_grows_with_omega_at_every_choice_is_caught(tmp_path):
+    import synthetic
+    runs = wall_slip_runs(tmp_path, {500: synthetic.WallSlipField(),
+                                     700: synthetic.WallSlipField(dvx_dx=1.2 * 45.0)})
+    v = claims.check_ratio_flat_in_omega(runs)
+    assert not v.holds
+    assert v.numbers["ratio at the larger Ω / at the smaller, range over the choices"] == \
+        pytest.approx((1.2, 1.2), rel=1e-9)
+
+
+def test_a_ratio_that_grows_with_omega_at_some_choices_is_caught(tmp_path):
+    # no slip at 700 rpm: the choices whose fits take in the wall layer see the ratio grow
+    # (the one plane's from 45 / 6.98 to 45 / 6), the ±1.5 R windows (the one around y = R
+    # holds the wall layer alone, the others are clear of it) see 45 / 6 at both rates
+    import synthetic
+    runs = wall_slip_runs(tmp_path, {500: synthetic.WallSlipField(),
+                                     700: synthetic.WallSlipField(slip=0.0)})
+    v = claims.check_ratio_flat_in_omega(runs)
+    assert not v.holds
+    growth = v.numbers["ratio at the larger Ω / at the smaller, per choice"]
+    for method in cg.ratio_methods():
+        if method.window == 1.5:
+            assert growth[method.label] == pytest.approx(1, rel=1e-9), method.label
+        else:
+            assert growth[method.label] > claims.RATIO_GROWTH_LIMIT, method.label
