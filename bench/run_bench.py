@@ -5,6 +5,9 @@
   bench/run_bench.py --scaling [--reps 3] [--scaling-duration 0.02] [--counts 1500,15000,150000]
                      [--threads 1,2]
   bench/run_bench.py --tune [--duration 0.05]      (the settings of LIGGGHTS and LAMMPS)
+  bench/run_bench.py --friction-table [--packings 3] [--duration 0.08]
+                     [--cases 0.3:free,0.5:free,0.8:free,0.3:blocked,0.8:blocked]
+  bench/run_bench.py --single-bead [--duration 0.02] [--cases ...]
 
 Comparison mode: for repetition k = 1..reps, one packing of 1500 beads (bench/gen_packing.py,
 seed k) is run by each code in turn, the order rotating from one repetition to the next, on one
@@ -23,6 +26,29 @@ sqrt(reps). Two codes agree when the mean of their paired (same packing) differe
 (a) combined over the runs. LIGGGHTS and LAMMPS cap |T| at mu |N| even when N < 0, where SPEC
 (and vanedem) set T = 0: their compared mean counts |T| of the contacts with N > 0 only; their
 plain Sum|T| / Sum N is printed as "raw" (docs/performance.md, "Where the other codes differ").
+Its denominator follows vanedem's engine: Sum N over the pressing contacts (N > 0), SPEC's mu_eff
+since issue 13, when vanedem's file has the attribute mu_eff_all_mean (engines of issue 13 on) or
+vanedem is not run; Sum N over all touching contacts with an older engine, whose mu_eff_mean is
+that ratio.
+
+Friction table (issue 13, item 6): for each of --packings packings (seeds 1..n, the same packing
+for the three codes and every case) and each case (mu = bead/vane friction, rotations free or
+blocked; mu' = 0.2, 500 rpm, --duration 0.08 s), vanedem, LIGGGHTS and LAMMPS in turn (the order
+rotating from run to run). Printed: mu_eff = Sum|T| / Sum N over the pressing bead-vane contacts
+(N > 0) in the probe (vanedem: its attribute mu_eff_mean, which is that ratio from issue 13 on,
+and the ratio over all touching contacts before), and Rs (SPEC Eq. 8; vanedem: the attribute
+sliding_ratio_mean; the others: the same per-bead ratio summed and counted over the probe's
+beads, see the decks), per code the mean over the packings with its standard error (the larger
+of (a) and (b) above), the mean of LIGGGHTS and LAMMPS with its error, vanedem minus that mean
+(paired by packing) with its error, and whether that difference is within 2 standard errors and
+within 0.005; then the same for the ratio with Sum N over all touching contacts. Blocked
+rotations: vanedem run.rotations = false; LIGGGHTS and LAMMPS integrate with fix nve instead of
+fix nve/sphere (positions and velocities only), and the script stops if a blocked run's largest
+|omega|^2 (sampled with the probe) or vanedem's E_rot is not exactly 0.
+
+Single-bead check: one bead next to the vane, moving with it, in the three codes (--cases as for
+the friction table, the probe the whole vane, sampled every 10 steps): T/N and Rs must agree step
+by step (the motion is not chaotic); a check of the decks' probe and of the blocked rotations.
 
 Scaling mode: vanedem only, at 1500, 15 000 and 150 000 beads: the same flow in a box scaled by
 s = (N/1500)^(1/2) across the vane (y) and in height (z), x in [0, 33 R] as in the paper, the vane's
@@ -134,9 +160,13 @@ def ratio_and_se(T, N, blocks):
 
 
 def read_probe_file(path):
-    """fix ave/time output: step, Sum|T|, Sum N, count, Sum|T| over the contacts with N > 0."""
+    """fix ave/time output of the decks, one row every PROBE_EVERY steps: step, Sum|T|, Sum N,
+    contacts, Sum|T| and Sum N over the contacts with N > 0, Sum Rs, Rs count, max |omega|^2."""
     a = np.loadtxt(path, comments="#", ndmin=2)
-    return a[:, 1], a[:, 2], a[:, 4]
+    if a.shape[1] < 9:
+        sys.exit(f"run_bench: {path} has {a.shape[1]} columns, the decks write 9")
+    return dict(T=a[:, 1], N=a[:, 2], Tpos=a[:, 4], Npos=a[:, 5], rs_sum=a[:, 6],
+                rs_count=a[:, 7], spin2_max=a[:, 8])
 
 
 def loop_time(log):
@@ -161,66 +191,106 @@ class Runner:
         self.lig = dict(skin=LIGGGHTS_SKIN, bnd=LIGGGHTS_BOUNDARY, mesh=LIGGGHTS_MESH)
         self.lmp = dict(skin=LAMMPS_SKIN, bnd=LAMMPS_BOUNDARY)
         self.checked = False
+        self.made = set()
 
     def mesh(self, nx, nz):
+        # written afresh by each invocation (once), never taken from an earlier one
         path = os.path.join(self.wd, f"vane_{nx}x{nz}.stl")
-        if not os.path.exists(path):
+        if path not in self.made:
             subprocess.run([PY, os.path.join(HERE, "vane_stl.py"), path, "--length", str(LP),
                             "--zmin", str(ZMIN), "--zmax", str(ZMAX), "--nx", str(nx),
                             "--nz", str(nz)], check=True)
+            self.made.add(path)
         return path
 
     def packing(self, seed):
         prefix = os.path.join(self.wd, f"packing{seed}")
-        if not os.path.exists(prefix + ".data"):
+        if prefix not in self.made:
             # the data file's box: the beads' bounding box plus a margin; with boundary m both
-            # codes grow the domain from it as the beads spread
+            # codes grow the domain from it as the beads spread. Written afresh by each
+            # invocation (once), never taken from an earlier one.
             subprocess.run([PY, os.path.join(HERE, "gen_packing.py"), prefix, "-n", "1500",
                             "--seed", str(seed), "--domain", "0.11", "-0.001", "0.08"],
                            check=True, stderr=subprocess.DEVNULL)
+            self.made.add(prefix)
         return prefix
 
-    def vanedem_run(self, prefix, tag, duration):
+    def vanedem_run(self, prefix, tag, duration, mu=MU_WALL, rotations=True, sets=()):
         out = os.path.join(self.wd, f"{tag}.h5")
         cmd = [self.vanedem, "run", os.path.join(HERE, "bench.toml"),
                "--set", f'particles.file="{prefix}.csv"', "--set", f"run.duration={duration}",
                "--set", f"contact.clamp_normal={'true' if self.a.clamp else 'false'}",
-               "-o", out, "--quiet"]
+               "--set", f"contact.mu_wall={mu!r}",
+               "--set", f"run.rotations={'true' if rotations else 'false'}"]
+        for x in sets:
+            cmd += ["--set", x]
+        cmd += ["-o", out, "--quiet"]
         wall, cpu = run_cmd(cmd, os.path.join(self.wd, f"{tag}.log"), self.wd, self.a.cpu)
         with h5py.File(out, "r") as f:
             at = f.attrs
-            if not self.checked:
-                self.check_params(at)
+            self.check_params(at, mu, rotations)
             s = f["series"]
             T, N = s["probe_sum_T"][1:], s["probe_sum_N"][1:]
-            mu, se = ratio_and_se(T, N, self.a.blocks)
+            mu_b, se = ratio_and_se(T, N, self.a.blocks)
+            # Engines of issue 13 and later: mu_eff_mean and probe_sum_T / probe_sum_N are over
+            # the pressing contacts (N > 0), the all-contacts ratio is mu_eff_all_mean (series
+            # probe_sum_T_all, probe_sum_N_all). Before: mu_eff_mean is over all the touching
+            # contacts (T = 0 where N <= 0), i.e. the other codes' Sum|T|(N > 0) / Sum N.
+            pressing = "mu_eff_all_mean" in at
+            if pressing:
+                mu_all = float(at["mu_eff_all_mean"])
+                _, se_all = ratio_and_se(s["probe_sum_T_all"][1:], s["probe_sum_N_all"][1:],
+                                         self.a.blocks)
+            else:
+                mu_all, se_all = float(at["mu_eff_mean"]), se
+            # Rs: the exact mean is the attribute; its batch-means error from the per-row means,
+            # weighted by the row's mean contact count (the (step, bead) samples per row are not
+            # stored; the beads slower than 1 mm/s that Rs leaves out are few)
+            rs_row = np.asarray(s["probe_sliding_ratio"][1:], float)
+            w = np.asarray(s["probe_contacts"][1:], float)
+            ok = np.isfinite(rs_row)
+            _, rs_se = ratio_and_se(np.where(ok, rs_row * w, 0.0), np.where(ok, w, 0.0),
+                                    self.a.blocks)
+            # blocked rotations: the rotational energy must stay exactly zero
+            erot = float(np.max(np.abs(s["E_rot"][:])))
             # SPEC: T = 0 when N <= 0, so the raw and the N > 0 sums are the same here
             res = dict(loop=float(at["wall_time"]), process=wall, cpu=cpu, steps=int(at["steps"]),
-                       beads=int(at["bead_count"]), mu=float(at["mu_eff_mean"]), mu_blocks=mu,
-                       mu_raw=float(at["mu_eff_mean"]), se=se, xmean=float(s["x_mean"][-1]))
+                       beads=int(at["bead_count"]), mu=float(at["mu_eff_mean"]), mu_blocks=mu_b,
+                       mu_raw=mu_all, se=se, mu_press=float(at["mu_eff_mean"]) if pressing
+                       else float("nan"), se_press=se if pressing else float("nan"),
+                       mu_allN=mu_all, se_allN=se_all, pressing=pressing,
+                       rs=float(at["sliding_ratio_mean"]), rs_se=rs_se, spin_check=erot,
+                       xmean=float(s["x_mean"][-1]))
+            if self.a.keep_series:
+                res["series"] = {k: np.asarray(s[k][:]) for k in s.keys()}
         if not self.a.keep:
             os.remove(out)
         return res
 
-    def check_params(self, at):
+    def check_params(self, at, mu, rotations):
         want = {"contact.kt_resolved": KT, "contact.bn_pair": BN_PAIR, "contact.bn_wall": BN_WALL,
-                "run.dt_resolved": DT, "particles.mass": MASS, "contact.mu_wall": MU_WALL,
+                "run.dt_resolved": DT, "particles.mass": MASS, "contact.mu_wall": mu,
                 "contact.mu_bead": MU_BEAD, "vane.rpm": RPM, "contact.kn": KN}
         for k, v in want.items():
             got = float(at[k])
             if abs(got - v) > 1e-9 * abs(v):
                 sys.exit(f"run_bench: vanedem resolved {k} = {got}, the decks use {v}")
+        if bool(at["run.rotations"]) != rotations:
+            sys.exit(f"run_bench: vanedem ran with run.rotations = {at['run.rotations']}")
         self.checked = True
         self.revision = f"{at['engine_version']} ({at['source_revision']})"
 
-    def common_vars(self, duration, probefile):
-        return {"kn": KN, "kt": KT, "mup": MU_BEAD, "muw": MU_WALL, "period": PERIOD, "dt": DT,
-                "nsteps": nsteps_for(duration), "pxlo": PROBE[0], "pxhi": PROBE[1],
-                "pzlo": PROBE[2], "pzhi": PROBE[3], "every": PROBE_EVERY, "probefile": probefile}
+    def common_vars(self, duration, probefile, mu=MU_WALL, rotations=True, probe=PROBE,
+                    every=PROBE_EVERY):
+        return {"kn": KN, "kt": KT, "mup": MU_BEAD, "muw": mu, "period": PERIOD, "dt": DT,
+                "nsteps": nsteps_for(duration), "pxlo": probe[0], "pxhi": probe[1],
+                "pzlo": probe[2], "pzhi": probe[3], "every": every, "probefile": probefile,
+                "rot": 1 if rotations else 0}
 
-    def external(self, exe, deck, prefix, tag, duration, extra):
+    def external(self, exe, deck, prefix, tag, duration, extra, mu=MU_WALL, rotations=True,
+                 probe=PROBE, every=PROBE_EVERY):
         probefile = f"{tag}.probe"
-        v = self.common_vars(duration, probefile)
+        v = self.common_vars(duration, probefile, mu, rotations, probe, every)
         v.update(extra)
         v["data"] = prefix + ".data"
         cmd = [exe, "-in", os.path.join(HERE, deck), "-echo", "none",
@@ -230,25 +300,32 @@ class Runner:
         log = os.path.join(self.wd, f"{tag}.log")
         wall, cpu = run_cmd(cmd, os.path.join(self.wd, f"{tag}.out"), self.wd, self.a.cpu)
         loop, steps, xm = loop_time(log)
-        T, N, Tpos = read_probe_file(os.path.join(self.wd, probefile))
-        # the comparable mean counts |T| of the contacts with N > 0 only (SPEC: T = 0 if N <= 0);
-        # mu_raw is this code's own Sum|T| / Sum N
-        mu, se = ratio_and_se(Tpos, N, self.a.blocks)
-        mu_raw, _ = ratio_and_se(T, N, self.a.blocks)
-        return dict(loop=loop, process=wall, cpu=cpu, steps=steps, beads=1500, mu=mu,
-                    mu_blocks=mu, mu_raw=mu_raw, se=se, xmean=xm)
+        p = read_probe_file(os.path.join(self.wd, probefile))
+        # SPEC's mu_eff: |T| and N of the pressing contacts (N > 0) only. mu_allN: |T| of the
+        # pressing contacts over N of all (vanedem's ratio before issue 13: T = 0 where N <= 0);
+        # mu_raw: this code's own Sum|T| / Sum N (it caps |T| at mu |N| also where N < 0)
+        mu_press, se_press = ratio_and_se(p["Tpos"], p["Npos"], self.a.blocks)
+        mu_allN, se_allN = ratio_and_se(p["Tpos"], p["N"], self.a.blocks)
+        mu_raw, _ = ratio_and_se(p["T"], p["N"], self.a.blocks)
+        rs, rs_se = ratio_and_se(p["rs_sum"], p["rs_count"], self.a.blocks)
+        return dict(loop=loop, process=wall, cpu=cpu, steps=steps, beads=1500, mu=mu_allN,
+                    mu_blocks=mu_allN, mu_raw=mu_raw, se=se_allN, mu_press=mu_press,
+                    se_press=se_press, mu_allN=mu_allN, se_allN=se_allN, rs=rs, rs_se=rs_se,
+                    spin_check=float(p["spin2_max"].max()), xmean=xm, probe=p,
+                    steps_col=np.loadtxt(os.path.join(self.wd, probefile), ndmin=2)[:, 0])
 
-    def liggghts_run(self, prefix, tag, duration):
+    def liggghts_run(self, prefix, tag, duration, mu=MU_WALL, rotations=True, **kw):
         return self.external("liggghts", "in.vane.liggghts", prefix, tag, duration,
                              {"mesh": self.mesh(*self.lig["mesh"]), "bnp": BN_PAIR,
                               "bnw": BN_WALL, "skin": self.lig["skin"], "bnd": self.lig["bnd"],
-                              "lim": "on" if self.a.clamp else "off"})
+                              "lim": "on" if self.a.clamp else "off"}, mu, rotations, **kw)
 
-    def lammps_run(self, prefix, tag, duration):
+    def lammps_run(self, prefix, tag, duration, mu=MU_WALL, rotations=True, **kw):
         return self.external("lmp", "in.vane.lammps", prefix, tag, duration,
                              {"gnp": BN_PAIR / (MASS / 2.0), "gnw": BN_WALL / MASS, "Lp": LP,
                               "zmin": ZMIN, "zmax": ZMAX, "thick": 10 * R,
-                              "skin": self.lmp["skin"], "bnd": self.lmp["bnd"]})
+                              "skin": self.lmp["skin"], "bnd": self.lmp["bnd"]}, mu, rotations,
+                             **kw)
 
 
 # ---------------------------------------------------------------------------------------------
@@ -279,11 +356,25 @@ def comparison(args):
         for c in order:
             x = fns[c](prefix, f"{c}_{k}", args.duration)
             res[c].append(x)
+            press = (f", pressing {x['mu_press']:.4f}" if math.isfinite(x["mu_press"]) else "")
             print(f"rep {k} {c:9s} loop {x['loop']:8.3f} s  process {x['process']:8.3f} s "
                   f"(cpu {x['cpu']:8.3f} s)  steps {x['steps']}  mu_eff {fmt_mu(x['mu'], x['se'])}"
-                  f" (raw {x['mu_raw']:.4f})  x_mean(end) {x['xmean'] / R:7.2f} R", flush=True)
+                  f" (raw {x['mu_raw']:.4f}{press})  x_mean(end) {x['xmean'] / R:7.2f} R", flush=True)
 
+    # Which mu_eff is compared: SPEC's (pressing contacts only, N > 0, in numerator and
+    # denominator) when vanedem's engine records it (issue 13) or vanedem is not run; with an
+    # older engine, whose mu_eff_mean divides by the N of all touching contacts, the other codes'
+    # Sum|T|(N > 0) / Sum N, which is the same ratio.
+    pressing = "vanedem" not in codes or res["vanedem"][0]["pressing"]
+    if pressing:
+        for c in codes:
+            if c != "vanedem":
+                for x in res[c]:
+                    x["mu"], x["se"] = x["mu_press"], x["se_press"]
     print()
+    print("mu_eff compared: " + ("Sum|T| / Sum N over the pressing contacts (N > 0)" if pressing
+                                 else "Sum|T|(N > 0) / Sum N(all touching contacts): vanedem's "
+                                      "mu_eff_mean before issue 13"))
     if "vanedem" in codes:
         print(f"vanedem {r.revision}")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
@@ -342,6 +433,214 @@ def comparison(args):
               f"{w['se_rep']:.4f} | "
               f"{w['se_blk']:.4f} | {w['raw']:.4f} |")
     return 0
+
+
+# ---------------------------------------------------------------------------------------------
+# the friction table (issue 13, item 6)
+
+CODE_NAMES = {"vanedem": "vanedem", "liggghts": "LIGGGHTS", "lammps": "LAMMPS"}
+
+
+def parse_cases(text):
+    """'0.3:free,0.8:blocked' -> [(0.3, True), (0.8, False)] (mu, rotations free)."""
+    cases = []
+    for item in text.split(","):
+        mu, _, kind = item.partition(":")
+        if kind not in ("free", "blocked"):
+            sys.exit(f"run_bench: --cases item {item!r}: write MU:free or MU:blocked")
+        cases.append((float(mu), kind == "free"))
+    return cases
+
+
+def mean_and_se(values, ses):
+    """Mean over the packings of per-packing values, and its standard error: the larger of the
+    spread over the packings (std / sqrt(n)) and the within-run batch-means errors combined
+    (sqrt(sum se^2) / n). Returns (mean, se, se_packings, se_blocks)."""
+    v = np.asarray(values, float)
+    e = np.asarray(ses, float)
+    n = len(v)
+    se_rep = v.std(ddof=1) / math.sqrt(n) if n > 1 else float("nan")
+    se_blk = math.sqrt(np.nansum(e ** 2)) / n
+    se = max(se_rep, se_blk) if math.isfinite(se_rep) else se_blk
+    return float(v.mean()), se, se_rep, se_blk
+
+
+def friction_table(args):
+    r = Runner(args)
+    codes = ["vanedem", "liggghts", "lammps"]
+    fns = {"vanedem": r.vanedem_run, "liggghts": r.liggghts_run, "lammps": r.lammps_run}
+    cases = parse_cases(args.cases)
+    n = args.packings
+    t_start = time.perf_counter()
+    print(f"# friction table (issue 13, item 6): {RPM} rpm, mu' = {MU_BEAD}, probe x in "
+          f"[{PROBE[0] / R:.0f} R, {PROBE[1] / R:.0f} R], z in [{PROBE[2] / R:.0f} R, "
+          f"{PROBE[3] / R:.0f} R], {args.duration} s ({nsteps_for(args.duration)} steps of dt = "
+          f"tc/50 = {DT:.6e} s), {n} packings (seeds 1-{n}), the other codes sampled every "
+          f"{PROBE_EVERY} steps, vanedem every step", flush=True)
+    print(f"# cases: " + ", ".join(f"mu = {mu} {'free' if free else 'blocked'}"
+                                   for mu, free in cases), flush=True)
+    print(f"# load average at the start: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"(on {os.cpu_count()} cores)", flush=True)
+    res = {(c, case): [] for c in codes for case in cases}
+    run_no = 0
+    for k in range(1, n + 1):
+        prefix = r.packing(k)
+        for case in cases:
+            mu, free = case
+            order = codes[run_no % 3:] + codes[:run_no % 3]   # no code always first or last
+            run_no += 1
+            for c in order:
+                tag = f"ft_mu{mu}_{'free' if free else 'blocked'}_{c}_{k}"
+                x = fns[c](prefix, tag, args.duration, mu, free)
+                if not free and x["spin_check"] != 0.0:
+                    sys.exit(f"run_bench: {c} with rotations blocked (run {tag}): "
+                             f"{'E_rot' if c == 'vanedem' else 'max |omega|^2'} reached "
+                             f"{x['spin_check']:.3e}, not 0")
+                res[c, case].append(x)
+                print(f"packing {k} mu = {mu} {'free   ' if free else 'blocked'} {c:9s} "
+                      f"loop {x['loop']:7.2f} s  mu_eff "
+                      f"{fmt_mu(x['mu'], x['se']) if c == 'vanedem' else fmt_mu(x['mu_press'], x['se_press'])}"
+                      f"  (N of all contacts: {fmt_mu(x['mu_allN'], x['se_allN'])})  "
+                      f"Rs {fmt_mu(x['rs'], x['rs_se'])}", flush=True)
+    elapsed = time.perf_counter() - t_start
+    pressing = res["vanedem", cases[0]][0]["pressing"]
+    print()
+    print(f"vanedem {r.revision}; its mu_eff_mean is "
+          + ("over the pressing contacts (N > 0), as SPEC" if pressing else
+             "over ALL the touching contacts (the engine before issue 13): its mu_eff column is "
+             "not SPEC's pressing-contact ratio; compare the second table"))
+    print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
+          f"(on {os.cpu_count()} cores); {len(cases) * n * 3} runs in {elapsed / 60:.1f} min")
+
+    def table(title, key, sekey):
+        rows = []
+        for case in cases:
+            mu, free = case
+            st = {}
+            for c in codes:
+                xs = res[c, case]
+                st[c] = mean_and_se([x[key] for x in xs], [x[sekey] for x in xs])
+            v = np.array([x[key] for x in res["vanedem", case]])
+            ev = np.array([x[sekey] for x in res["vanedem", case]])
+            li = np.array([x[key] for x in res["liggghts", case]])
+            el = np.array([x[sekey] for x in res["liggghts", case]])
+            la = np.array([x[key] for x in res["lammps", case]])
+            ea = np.array([x[sekey] for x in res["lammps", case]])
+            # the two other codes' mean, per packing; vanedem's paired difference from it
+            m = mean_and_se((li + la) / 2, np.sqrt(el ** 2 + ea ** 2) / 2)
+            d = mean_and_se(v - (li + la) / 2, np.sqrt(ev ** 2 + (el ** 2 + ea ** 2) / 4))
+            dla = mean_and_se(li - la, np.sqrt(el ** 2 + ea ** 2))
+            rows.append(dict(case=f"{mu:g} {'free' if free else 'blocked'}", st=st, m=m, d=d,
+                             dla=dla, noise=abs(d[0]) <= 2 * d[1], tol=abs(d[0]) <= 0.005))
+        print()
+        print(title)
+        print("| case (μ, rotations) | vanedem | LIGGGHTS | LAMMPS | mean of LIGGGHTS and LAMMPS "
+              "| vanedem − mean | within noise (2 SE) | within 0.005 | LIGGGHTS − LAMMPS |")
+        print("|---|---|---|---|---|---|---|---|---|")
+        for w in rows:
+            cells = [f"{w['st'][c][0]:.4f} ± {w['st'][c][1]:.4f}" for c in codes]
+            print(f"| {w['case']} | " + " | ".join(cells) +
+                  f" | {w['m'][0]:.4f} ± {w['m'][1]:.4f} | {w['d'][0]:+.4f} ± {w['d'][1]:.4f} | "
+                  f"{'yes' if w['noise'] else '**no**'} | {'yes' if w['tol'] else '**no**'} | "
+                  f"{w['dla'][0]:+.4f} ± {w['dla'][1]:.4f} |")
+        return rows
+
+    print("\n<!-- markdown tables -->")
+    print(f"Means of {n} packings ± standard error (the larger of the spread over the packings "
+          f"and the within-run batch means over {args.blocks} time blocks); differences paired "
+          f"by packing.")
+    # vanedem's column: its mu_eff_mean whatever its engine's definition (the script reads
+    # nothing else); the other codes': their pressing-contact ratio
+    for (c, case), xs in res.items():
+        for x in xs:
+            x["t1"], x["t1_se"] = (x["mu"], x["se"]) if c == "vanedem" else (x["mu_press"],
+                                                                             x["se_press"])
+    t1 = table("μeff = Σ|T| / ΣN over the pressing bead-vane contacts (N > 0) in the probe"
+               + ("" if pressing else " (vanedem: its mu_eff_mean, over ALL touching contacts: "
+                                      "the engine before issue 13)"), "t1", "t1_se")
+    t2 = table("Rs, mean over the (sample, bead) pairs of the beads touching the vane in the probe "
+               "(|ẋ| ≥ 1 mm/s)", "rs", "rs_se")
+    t3 = table("μeff with ΣN over all the touching contacts, |T| of the pressing ones "
+               "(LIGGGHTS, LAMMPS: Σ|T|(N > 0) / ΣN; vanedem: "
+               + ("mu_eff_all_mean" if pressing else "mu_eff_mean, the same ratio") + ")",
+               "mu_allN", "se_allN")
+    bad = [w["case"] for w in t1 + t2 if not (w["noise"] and w["tol"])]
+    print()
+    print("target (vanedem within the noise of the two codes' mean and within 0.005, μeff and Rs): "
+          + ("met in every case" if not bad else "NOT met in: " + "; ".join(bad)))
+    return 0
+
+
+
+def single_bead(args):
+    """One bead on the vane, the three codes: mu_eff = T/N and Rs sample by sample.
+
+    The bead starts at (50 R, R + 1 µm, 13 R) (vane frame = lab frame at t = 0), next to the vane,
+    moving with it (lab velocity Omega z x r) without spin; the centrifugal force drives it out,
+    the Coriolis force presses it on the vane, gravity pulls it down. Its motion is not chaotic,
+    so the three codes must give the same T/N and Rs at the same steps, up to their time
+    discretisations: a check of the decks' probe (N, |T|, the radial velocity relative to the vane,
+    the spin relative to the vane) and of how each code blocks the rotations. The probe is the
+    whole vane here, sampled every 10 steps."""
+    r = Runner(args)
+    args.keep_series = True
+    cases = parse_cases(args.cases)
+    prefix = os.path.join(r.wd, "single_bead")
+    omega = 2.0 * math.pi / PERIOD
+    # a micrometre off the vane: LIGGGHTS takes the mesh as at rest when it sets up the forces of
+    # step 0, so that a bead touching it then would get a dashpot force of bn Omega x
+    x0, y0, z0 = 50 * R, R + 1e-6, 13 * R
+    v0 = (-omega * y0, omega * x0, 0.0)
+    with open(prefix + ".csv", "w") as f:
+        f.write("x,y,z,vx,vy,vz,wx,wy,wz\n")
+        f.write(f"{x0!r},{y0!r},{z0!r},{v0[0]!r},{v0[1]!r},{v0[2]!r},0,0,0\n")
+    with open(prefix + ".data", "w") as f:
+        f.write("# one bead on the vane (bench/run_bench.py --single-bead)\n\n1 atoms\n2 atom types\n\n"
+                "-0.3 0.3 xlo xhi\n-0.3 0.3 ylo yhi\n-0.001 0.08 zlo zhi\n\nAtoms\n\n"
+                f"1 1 {2 * R!r} {RHO!r} {x0!r} {y0!r} {z0!r}\n\nVelocities\n\n"
+                f"1 {v0[0]!r} {v0[1]!r} {v0[2]!r} 0 0 0\n")
+    whole = (0.0, LP, ZMIN, ZMAX)
+    every = 10
+    sets = [f"probe.x_center={LP / 2!r}", f"probe.half_width={LP / 2!r}",
+            f"probe.z_min={ZMIN!r}", f"probe.z_max={ZMAX!r}", f"output.series_interval={DT!r}"]
+    print(f"# one bead from (50 R, R + 1 µm, 13 R), moving with the vane, {args.duration} s, "
+          f"sampled every {every} steps", flush=True)
+    print("| case | code | samples | mean T/N | mean Rs | max \\|ΔT/N\\| vs vanedem | "
+          "max \\|ΔRs\\| vs vanedem | largest E_rot (J, vanedem), \\|ω\\|² (rad²/s², the others) | x at the end (R) |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    for mu, free in cases:
+        name = f"{mu:g} {'free' if free else 'blocked'}"
+        tag = f"sb_mu{mu}_{'free' if free else 'blocked'}"
+        v = r.vanedem_run(prefix, tag + "_vanedem", args.duration, mu, free, sets)
+        s = v["series"]
+        vs = {}
+        for i in range(1, len(s["time"])):
+            step = int(round(s["time"][i] / DT))
+            if step % every == 0 and s["probe_contacts"][i] > 0:
+                vs[step] = (s["probe_sum_T"][i] / s["probe_sum_N"][i], s["probe_sliding_ratio"][i])
+        tn = np.array([a for a, _ in vs.values()])
+        rs = np.array([b for _, b in vs.values()])
+        print(f"| {name} | vanedem | {len(vs)} | {tn.mean():.5f} | {np.nanmean(rs):.5f} | | | "
+              f"{v['spin_check']:.3g} | {v['xmean'] / R:.3f} |", flush=True)
+        for c, fn in (("liggghts", r.liggghts_run), ("lammps", r.lammps_run)):
+            x = fn(prefix, f"{tag}_{c}", args.duration, mu, free, probe=whole, every=every)
+            p = x["probe"]
+            dtn, drs, tns, rss = [], [], [], []
+            for j, step in enumerate(x["steps_col"].astype(int)):
+                if p["rs_count"][j] == 0 and p["Npos"][j] == 0:
+                    continue
+                t_n = p["Tpos"][j] / p["Npos"][j] if p["Npos"][j] > 0 else float("nan")
+                r_s = p["rs_sum"][j] / p["rs_count"][j] if p["rs_count"][j] > 0 else float("nan")
+                tns.append(t_n)
+                rss.append(r_s)
+                if step in vs:
+                    dtn.append(abs(t_n - vs[step][0]))
+                    drs.append(abs(r_s - vs[step][1]))
+            print(f"| {name} | {CODE_NAMES[c]} | {len(tns)} | {np.nanmean(tns):.5f} | "
+                  f"{np.nanmean(rss):.5f} | {np.nanmax(dtn):.2e} | {np.nanmax(drs):.2e} | "
+                  f"{x['spin_check']:.3g} | {x['xmean'] / R:.3f} |", flush=True)
+    return 0
+
 
 
 def tune(args):
@@ -452,7 +751,8 @@ def main():
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--reps", type=int, default=None,
                     help="repetitions (packings) per code: 5, or 3 in the scaling mode")
-    ap.add_argument("--duration", type=float, default=0.05, help="simulated time (s)")
+    ap.add_argument("--duration", type=float, default=None,
+                    help="simulated time (s): 0.05, or 0.08 with --friction-table")
     ap.add_argument("--codes", default="vanedem,liggghts,lammps",
                     help="comma-separated; the first is the reference of the ratios")
     ap.add_argument("--blocks", type=int, default=10, help="time blocks for the within-run noise")
@@ -463,6 +763,15 @@ def main():
     ap.add_argument("--tune", action="store_true",
                     help="time LIGGGHTS and LAMMPS over their neighbour skin (and LIGGGHTS' mesh)")
     ap.add_argument("--counts", default="1500,15000,150000")
+    ap.add_argument("--friction-table", action="store_true",
+                    help="mu_eff and Rs of the three codes at several mu, rotations free and "
+                         "blocked (issue 13)")
+    ap.add_argument("--packings", type=int, default=3, help="--friction-table: packings per case")
+    ap.add_argument("--single-bead", action="store_true",
+                    help="one bead on the vane in the three codes, --cases as for --friction-table: "
+                         "a check of the probe and of the blocked rotations")
+    ap.add_argument("--cases", default="0.3:free,0.5:free,0.8:free,0.3:blocked,0.8:blocked",
+                    help="--friction-table: MU:free or MU:blocked, comma-separated")
     ap.add_argument("--vanedem", default=os.path.join(REPO, "build", "bin", "vanedem"))
     ap.add_argument("--workdir", default="/tmp/vanedem-bench")
     ap.add_argument("--cpu", type=int, default=None, help="pin every run to this core (taskset)")
@@ -473,6 +782,13 @@ def main():
     a = ap.parse_args()
     if a.reps is None:
         a.reps = 3 if a.scaling else 5
+    if a.duration is None:
+        a.duration = 0.08 if a.friction_table else 0.02 if a.single_bead else 0.05
+    a.keep_series = False
+    if a.friction_table or a.single_bead:
+        a.codes = "vanedem,liggghts,lammps"
+        if a.packings < 2:
+            sys.exit("run_bench: --friction-table needs --packings 2 or more (the noise)")
     for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling else []) + \
                (["lmp"] if "lammps" in a.codes and not a.scaling else []):
         if shutil.which(exe) is None:
@@ -488,6 +804,10 @@ def main():
         a.vanedem = copy
     if a.tune:
         return tune(a)
+    if a.friction_table:
+        return friction_table(a)
+    if a.single_bead:
+        return single_bead(a)
     return scaling(a) if a.scaling else comparison(a)
 
 
