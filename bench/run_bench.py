@@ -61,6 +61,7 @@ Everything is written under --workdir (default /tmp/vanedem-bench); the last lin
 Markdown table for docs/performance.md.
 """
 import argparse
+import json
 import math
 import os
 import re
@@ -503,14 +504,39 @@ def friction_table(args):
                       f"  (N of all contacts: {fmt_mu(x['mu_allN'], x['se_allN'])})  "
                       f"Rs {fmt_mu(x['rs'], x['rs_se'])}", flush=True)
     elapsed = time.perf_counter() - t_start
-    pressing = res["vanedem", cases[0]][0]["pressing"]
-    print()
-    print(f"vanedem {r.revision}; its mu_eff_mean is "
-          + ("over the pressing contacts (N > 0), as SPEC" if pressing else
-             "over ALL the touching contacts (the engine before issue 13): its mu_eff column is "
-             "not SPEC's pressing-contact ratio; compare the second table"))
+    # the record of every run, beside the runs' files: --from-record prints the tables from it
+    keys = ("loop", "cpu", "steps", "mu", "se", "mu_press", "se_press", "mu_allN", "se_allN",
+            "mu_raw", "rs", "rs_se", "spin_check", "xmean", "pressing")
+    record = dict(revision=r.revision, duration=args.duration, packings=n, blocks=args.blocks,
+                  cases=[[mu, free] for mu, free in cases], minutes=elapsed / 60,
+                  load_end=list(os.getloadavg()), date=time.strftime("%Y-%m-%d %H:%M %Z"),
+                  runs={f"{c} {mu!r} {'free' if free else 'blocked'}":
+                        [{k: x[k] for k in keys if k in x} for x in res[c, (mu, free)]]
+                        for c in codes for mu, free in cases})
+    path = os.path.join(r.wd, "friction_table.json")
+    with open(path, "w") as f:
+        json.dump(record, f, indent=1)
+    print(f"\nrecord of the runs: {path}")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(on {os.cpu_count()} cores); {len(cases) * n * 3} runs in {elapsed / 60:.1f} min")
+    return friction_report(record)
+
+
+def friction_report(record):
+    """The friction table's Markdown tables, from the record of its runs."""
+    codes = ["vanedem", "liggghts", "lammps"]
+    cases = [(float(mu), bool(free)) for mu, free in record["cases"]]
+    res = {(c, case): record["runs"][f"{c} {case[0]!r} {'free' if case[1] else 'blocked'}"]
+           for c in codes for case in cases}
+    n = record["packings"]
+    pressing = res["vanedem", cases[0]][0]["pressing"]
+    print()
+    print(f"vanedem {record['revision']}; its mu_eff_mean is "
+          + ("over the pressing contacts (N > 0), as SPEC" if pressing else
+             "over ALL the touching contacts (the engine before issue 13): its mu_eff column is "
+             "not SPEC's pressing-contact ratio; compare the third table"))
+    print(f"{record['date']}: {len(cases) * n * 3} runs of {record['duration']} s in "
+          f"{record['minutes']:.1f} min")
 
     def table(title, key, sekey):
         rows = []
@@ -534,6 +560,7 @@ def friction_table(args):
                              dla=dla, noise=abs(d[0]) <= 2 * d[1], tol=abs(d[0]) <= 0.005))
         print()
         print(title)
+        print()
         print("| case (μ, rotations) | vanedem | LIGGGHTS | LAMMPS | mean of LIGGGHTS and LAMMPS "
               "| vanedem − mean | within noise (2 SE) | within 0.005 | LIGGGHTS − LAMMPS |")
         print("|---|---|---|---|---|---|---|---|---|")
@@ -543,12 +570,22 @@ def friction_table(args):
                   f" | {w['m'][0]:.4f} ± {w['m'][1]:.4f} | {w['d'][0]:+.4f} ± {w['d'][1]:.4f} | "
                   f"{'yes' if w['noise'] else '**no**'} | {'yes' if w['tol'] else '**no**'} | "
                   f"{w['dla'][0]:+.4f} ± {w['dla'][1]:.4f} |")
+        print()
+        print("The two estimates of each standard error (spread over the packings / batch means "
+              "within the runs):")
+        print()
+        print("| case | vanedem | LIGGGHTS | LAMMPS | mean of the two | vanedem − mean |")
+        print("|---|---|---|---|---|---|")
+        for w in rows:
+            cells = [f"{e[2]:.4f} / {e[3]:.4f}" for e in [w["st"][c] for c in codes] +
+                     [w["m"], w["d"]]]
+            print(f"| {w['case']} | " + " | ".join(cells) + " |")
         return rows
 
     print("\n<!-- markdown tables -->")
     print(f"Means of {n} packings ± standard error (the larger of the spread over the packings "
-          f"and the within-run batch means over {args.blocks} time blocks); differences paired "
-          f"by packing.")
+          f"and the within-run batch means over {record['blocks']} time blocks); differences "
+          f"paired by packing; within noise: |vanedem − mean| ≤ 2 SE of that difference.")
     # vanedem's column: its mu_eff_mean whatever its engine's definition (the script reads
     # nothing else); the other codes': their pressing-contact ratio
     for (c, case), xs in res.items():
@@ -560,16 +597,16 @@ def friction_table(args):
                                       "the engine before issue 13)"), "t1", "t1_se")
     t2 = table("Rs, mean over the (sample, bead) pairs of the beads touching the vane in the probe "
                "(|ẋ| ≥ 1 mm/s)", "rs", "rs_se")
-    t3 = table("μeff with ΣN over all the touching contacts, |T| of the pressing ones "
-               "(LIGGGHTS, LAMMPS: Σ|T|(N > 0) / ΣN; vanedem: "
-               + ("mu_eff_all_mean" if pressing else "mu_eff_mean, the same ratio") + ")",
-               "mu_allN", "se_allN")
-    bad = [w["case"] for w in t1 + t2 if not (w["noise"] and w["tol"])]
+    table("μeff with ΣN over all the touching contacts, |T| of the pressing ones "
+          "(LIGGGHTS, LAMMPS: Σ|T|(N > 0) / ΣN; vanedem: "
+          + ("mu_eff_all_mean" if pressing else "mu_eff_mean, the same ratio") + ")",
+          "mu_allN", "se_allN")
+    bad = [f"μeff {w['case']}" for w in t1 if not (w["noise"] and w["tol"])] + \
+          [f"Rs {w['case']}" for w in t2 if not (w["noise"] and w["tol"])]
     print()
     print("target (vanedem within the noise of the two codes' mean and within 0.005, μeff and Rs): "
           + ("met in every case" if not bad else "NOT met in: " + "; ".join(bad)))
     return 0
-
 
 
 def single_bead(args):
@@ -767,6 +804,9 @@ def main():
                     help="mu_eff and Rs of the three codes at several mu, rotations free and "
                          "blocked (issue 13)")
     ap.add_argument("--packings", type=int, default=3, help="--friction-table: packings per case")
+    ap.add_argument("--from-record", metavar="JSON", default=None,
+                    help="print the friction table's tables again from the record a run of it "
+                         "wrote (WORKDIR/friction_table.json), without running anything")
     ap.add_argument("--single-bead", action="store_true",
                     help="one bead on the vane in the three codes, --cases as for --friction-table: "
                          "a check of the probe and of the blocked rotations")
@@ -780,6 +820,9 @@ def main():
                     help="clamp the normal force at 0 (vanedem contact.clamp_normal, LIGGGHTS "
                          "limitForce; LAMMPS' gran/hooke/history has no such option)")
     a = ap.parse_args()
+    if a.from_record:
+        with open(a.from_record) as f:
+            return friction_report(json.load(f))
     if a.reps is None:
         a.reps = 3 if a.scaling else 5
     if a.duration is None:
