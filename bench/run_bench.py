@@ -44,7 +44,8 @@ of (a) and (b) above), the mean of LIGGGHTS and LAMMPS with its error, vanedem m
 within 0.005; then the same for the ratio with Sum N over all touching contacts. Blocked
 rotations: vanedem run.rotations = false; LIGGGHTS and LAMMPS integrate with fix nve instead of
 fix nve/sphere (positions and velocities only), and the script stops if a blocked run's largest
-|omega|^2 (sampled with the probe) or vanedem's E_rot is not exactly 0.
+|omega|^2 (sampled with the probe) or vanedem's E_rot is not exactly 0. Every run's numbers go to
+WORKDIR/friction_table.json; --from-record FILE prints the tables from it again.
 
 Single-bead check: one bead next to the vane, moving with it, in the three codes (--cases as for
 the friction table, the probe the whole vane, sampled every 10 steps): T/N and Rs must agree step
@@ -240,8 +241,11 @@ class Runner:
             pressing = "mu_eff_all_mean" in at
             if pressing:
                 mu_all = float(at["mu_eff_all_mean"])
-                _, se_all = ratio_and_se(s["probe_sum_T_all"][1:], s["probe_sum_N_all"][1:],
-                                         self.a.blocks)
+                if "probe_sum_T_all" in s and "probe_sum_N_all" in s:
+                    _, se_all = ratio_and_se(s["probe_sum_T_all"][1:], s["probe_sum_N_all"][1:],
+                                             self.a.blocks)
+                else:
+                    se_all = float("nan")   # (the series not written: no batch means)
             else:
                 mu_all, se_all = float(at["mu_eff_mean"]), se
             # Rs: the exact mean is the attribute; its batch-means error from the per-row means,
@@ -574,12 +578,14 @@ def friction_report(record):
         print("The two estimates of each standard error (spread over the packings / batch means "
               "within the runs):")
         print()
-        print("| case | vanedem | LIGGGHTS | LAMMPS | mean of the two | vanedem − mean |")
-        print("|---|---|---|---|---|---|")
+        print("| case | vanedem | LIGGGHTS | LAMMPS | mean of the two | vanedem − mean | "
+              "within 2 SE of the packings' spread alone |")
+        print("|---|---|---|---|---|---|---|")
         for w in rows:
             cells = [f"{e[2]:.4f} / {e[3]:.4f}" for e in [w["st"][c] for c in codes] +
                      [w["m"], w["d"]]]
-            print(f"| {w['case']} | " + " | ".join(cells) + " |")
+            print(f"| {w['case']} | " + " | ".join(cells) +
+                  f" | {'yes' if abs(w['d'][0]) <= 2 * w['d'][2] else 'no'} |")
         return rows
 
     print("\n<!-- markdown tables -->")
