@@ -21,13 +21,12 @@ struct BeadPair {
 };
 
 // A touching pair's contact history, from one force evaluation to the next: its tangential spring,
-// and its normal force and dashpot at the last evaluation (for the release's partial step,
-// partial_step.hpp, and the energy ledger, simulation.hpp).
+// and its dashpot's force at the last evaluation (for the release's partial step,
+// partial_step.hpp, and the energy ledger, simulation.hpp; with the overlap, which the positions
+// give, it makes the normal force).
 struct PairHistory {
   Vec3 spring{0, 0, 0};        // m, accumulated tangential displacement, lab frame
-  double normal = 0.0;         // N, signed
-  double damping_force = 0.0;  // N
-  double damping_power = 0.0;  // W, on the predicted overlap rate
+  double damping_force = 0.0;  // N, the dashpot's part of the normal force
 };
 
 class NeighbourList {

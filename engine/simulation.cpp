@@ -269,7 +269,7 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     const int i = pairs[q].i, j = pairs[q].j;
     const Vec3& n = state[s].normal;
     const ContactForce c = contact_force(pair_law_, state[s]);
-    history[q] = {c.spring, c.normal, c.damping_force, c.damping_power};
+    history[q] = {c.spring, c.damping_force};
     touched[q] = 1;
     const Vec3 tau = -R * n.cross(c.force);
     force[i] += c.force;
@@ -298,15 +298,17 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     const int i = pairs[q].i, j = pairs[q].j;
     const Vec3& n = state[s].normal;
     const PairHistory& now = history[q];
+    const double normal = pair_law_.kn * state[s].overlap + now.damping_force;
     const double rate_at_onset = -(v[i] - v[j]).dot(n);
     const double normal_at_onset = normal_force(pair_law_, 0.0, rate_at_onset);
     const double in_contact = part.onset_times[o];
     const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_onset * n),
-                                                 Vec3(now.normal * n - d_.kt * now.spring), h);
+                                                 Vec3(normal * n - d_.kt * now.spring), h);
     const Vec3 angular = -R * n.cross(impulse);
     part.impulses.push_back({i, impulse, angular});
     part.impulses.push_back({j, -impulse, angular});
-    energy.damping += partial_step_correction(in_contact, normal_at_onset * rate_at_onset, now.damping_power, h);
+    energy.damping += partial_step_correction(in_contact, normal_at_onset * rate_at_onset,
+                                              now.damping_force * state[s].overlap_rate, h);
   }
   energy.damping_power_before += damping_power_before;
   part.max_overlap = max_overlap;
@@ -331,16 +333,18 @@ void Simulation::release_pair(int q, ThreadPart& part) {
   const double overlap_before = 2.0 * R - r_before, gap = std::sqrt(d.squaredNorm()) - 2.0 * R;
   const double in_contact = overlap_before > 0.0 ? dt * overlap_before / (overlap_before + gap) : 0.0;
   const Vec3 tangential_before = -d_.kt * before.spring;
+  const double normal_before = pair_law_.kn * std::max(overlap_before, 0.0) + before.damping_force;
+  const double damping_power_before = before.damping_force * -dv_before.dot(n);
   const double rate_at_release = -dv.dot(n);
   const double normal_at_release = normal_force(pair_law_, 0.0, rate_at_release);
   const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_release * n),
-                                               Vec3(before.normal * n + tangential_before), h);
+                                               Vec3(normal_before * n + tangential_before), h);
   const Vec3 angular = -R * n.cross(impulse);
   part.impulses.push_back({i, impulse, angular});
   part.impulses.push_back({j, -impulse, angular});
   ContactEnergies& energy = part.energy[kBeadBead];
-  energy.damping_power_before += before.damping_force * -dv_before.dot(n);
-  energy.damping += partial_step_correction(in_contact, normal_at_release * rate_at_release, before.damping_power, h);
+  energy.damping_power_before += damping_power_before;
+  energy.damping += partial_step_correction(in_contact, normal_at_release * rate_at_release, damping_power_before, h);
   const Vec3 u = dv - R * (beads_.spin[i] + beads_.spin[j]).cross(n);
   const Vec3 slip_rate = u - u.dot(n) * n;
   energy.friction += 0.5 * d_.kt * before.spring.squaredNorm() - 0.5 * in_contact * tangential_before.dot(slip_rate);

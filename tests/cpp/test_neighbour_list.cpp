@@ -78,7 +78,7 @@ TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
   NeighbourList list(R, 0.4 * R);
   list.update(x, 0.0);
   ASSERT_EQ(list.pairs().size(), 1u);
-  list.history()[0] = PairHistory{Vec3(0, 1e-6, 0), 0.25, 0.125, 1e-3};
+  list.history()[0] = PairHistory{Vec3(0, 1e-6, 0), 0.125};
   list.touching()[0] = 1;
   x[2] = Vec3(2.5 * R, 0, 0);  // moves far: forces a rebuild that adds the pair (1, 2)
   ASSERT_TRUE(list.update(x, 0.0));
@@ -90,17 +90,13 @@ TEST(NeighbourList, CarriesContactHistoryAcrossRebuilds) {
     if (p.i == 0 && p.j == 1) {
       EXPECT_EQ(list.touching()[q], 1);
       EXPECT_EQ(list.history()[q].spring, Vec3(0, 1e-6, 0));
-      EXPECT_EQ(list.history()[q].normal, 0.25);
       EXPECT_EQ(list.history()[q].damping_force, 0.125);
-      EXPECT_EQ(list.history()[q].damping_power, 1e-3);
     } else {
       EXPECT_EQ(p.i, 1);
       EXPECT_EQ(p.j, 2);
       EXPECT_EQ(list.touching()[q], 0);
       EXPECT_EQ(list.history()[q].spring, Vec3::Zero());
-      EXPECT_EQ(list.history()[q].normal, 0.0);
       EXPECT_EQ(list.history()[q].damping_force, 0.0);
-      EXPECT_EQ(list.history()[q].damping_power, 0.0);
     }
   }
 }
