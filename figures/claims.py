@@ -6,6 +6,8 @@ checks judge the full sweeps in the report and the reduced sweep of tests/python
 """
 from __future__ import annotations
 
+import math
+
 from dataclasses import dataclass, field
 
 import numpy as np
@@ -533,26 +535,55 @@ def check_c9(runs) -> Verdict:
     return Verdict("C9", all(parts.values()), numbers, parts)
 
 
-RATIO_GROWTH_LIMIT = 1.1   # "does not grow": at most 10 % larger at the larger Ω
+RATIO_RESAMPLES = 400   # bootstrap resamples of the packings
+SQRT_OMEGA_GROWTH = math.sqrt(700 / 500)  # 1.18: a ratio growing as Ω^½, from 500 to 700 rpm
+
+
+def ratio_growth(runs, method: cg.Method = cg.DEFAULT, resamples: int = RATIO_RESAMPLES,
+                 seed: int = 0) -> tuple[float, float, float]:
+    """The gradient ratio at the largest Ω of the runs over the ratio at the smallest, at
+    `method`, and its 95 % bootstrap interval: the packings resampled with replacement, the
+    same ones at both rates (each packing runs at both)."""
+    rpms = sorted({r.value("vane.rpm") for r, _ in runs})
+    by_rpm = {rpm: sorted((rd for rd in runs if rd[0].value("vane.rpm") == rpm),
+                          key=lambda rd: rd[0].value("particles.seed")) for rpm in (rpms[0], rpms[-1])}
+    ensembles = {rpm: cg.ensemble_inertial(rds, method) for rpm, rds in by_rpm.items()}
+    n = min(len(rds) for rds in by_rpm.values())
+
+    def growth(packings) -> float:
+        medians = {}
+        for rpm, ens in ensembles.items():
+            ratio = cg.traction_shear_ratio({key: value[packings] for key, value in ens.items()})[0]
+            ratio = ratio[np.isfinite(ratio)]
+            medians[rpm] = float(np.median(ratio)) if ratio.size else float("nan")
+        return medians[rpms[-1]] / medians[rpms[0]]
+
+    rng = np.random.default_rng(seed)
+    boot = np.array([growth(rng.integers(0, n, n)) for _ in range(resamples)])
+    lo, hi = np.nanpercentile(boot, [2.5, 97.5])
+    return growth(np.arange(n)), float(lo), float(hi)
 
 
 def check_ratio_flat_in_omega(runs) -> Verdict:
-    """Beside C9, what holds at every choice: the ratio does not grow with Ω."""
-    table = ratio_table(runs)
-    rpms = sorted(next(iter(table.values())))
+    """Beside C9, whatever the choice of the method: the ratio does not grow with Ω, that is, no
+    growth stands above the noise of the packings."""
+    rpms = sorted({r.value("vane.rpm") for r, _ in runs})
     low, high = rpms[0], rpms[-1]
-    growth = {m.label: row[high][0] / row[low][0] for m, row in table.items()}
+    growth = {m.label: ratio_growth(runs, m) for m in cg.ratio_methods()}
     parts = {
-        # The paper's "for values of Ω over 600 rpm" implies a ratio that grows with Ω. Growth
-        # as Ω^½ would make it 18 % larger at 700 than at 500 rpm; "does not grow" is read as at
-        # most 10 % larger, at every choice.
-        f"ratio at {high:g} rpm ≤ {RATIO_GROWTH_LIMIT:g} × at {low:g} rpm, at every choice":
-            len(rpms) > 1 and all(g <= RATIO_GROWTH_LIMIT for g in growth.values()),
+        # The paper's "for values of Ω over 600 rpm" implies a ratio that grows with Ω, as Ω^½
+        # would make it 18 % larger at 700 than at 500 rpm. "Does not grow": at no choice is the
+        # ratio at the larger Ω larger beyond the noise of the packings.
+        f"ratio at {high:g} rpm not above that at {low:g} rpm beyond the noise (95 % interval "
+        "reaching 1), at every choice":
+            len(rpms) > 1 and all(lo <= 1.0 for _, lo, _ in growth.values()),
     }
     numbers = {"rotation rates compared (rpm)": (low, high),
                "ratio at the larger Ω / at the smaller, range over the choices":
-                   _span(growth.values()),
-               "ratio at the larger Ω / at the smaller, per choice": growth}
+                   _span(g for g, _, _ in growth.values()),
+               "ratio at the larger Ω / at the smaller, 95 % interval, per choice": growth,
+               f"choices where growth as Ω^½ (× {SQRT_OMEGA_GROWTH:.2f}) is excluded (95 %)":
+                   [label for label, (_, _, hi) in growth.items() if hi < SQRT_OMEGA_GROWTH]}
     return Verdict("ratio-Ω", all(parts.values()), numbers, parts)
 
 

@@ -1,5 +1,5 @@
-"""The convergence study: the time-step error of μeff, Rs and the energy ledger against dt
-(experiments/convergence.toml, figures/time_step.py) -> figures/out/convergence.png."""
+"""The convergence study: the time-step error of μeff, the net friction, Rs and the energy ledger
+against dt (experiments/convergence.toml, figures/time_step.py) -> figures/out/convergence.png."""
 import numpy as np
 
 import style
@@ -7,64 +7,66 @@ import time_step
 from style import plt
 
 
+def draw_errors(ax, study, statistics, title):
+    """The mean relative error over the packings at each step, ± twice its standard error, and
+    the fitted C h^2 (lines), for the statistics named, every case."""
+    cases = sorted({(c.mu, c.rotations) for c in study}, key=lambda k: (k[0], not k[1]))
+    colours = dict(zip(cases, style.ordered_colours(len(cases))))
+    markers = dict(zip(statistics, ["o", "D", "^"]))
+    fine = np.geomspace(study[0].dt_fractions[-1], study[0].dt_fractions[0], 50)
+    shift = 1.0
+    for c in study:
+        if c.statistic not in statistics or c.limit == 0.0:
+            continue
+        colour = colours[(c.mu, c.rotations)]
+        x = c.dt_fractions * shift  # (side by side: the points of one step apart)
+        shift *= 1.04
+        ax.errorbar(x, 100 * c.errors / abs(c.limit), yerr=200 * c.noise / abs(c.limit),
+                    color=colour, marker=markers[c.statistic], linestyle="none", capsize=2,
+                    markerfacecolor=colour if c.rotations else "none",
+                    label=f"{c.statistic}, {c.case}")
+        ax.plot(fine, 100 * c.second_order[0] * fine ** 2 / abs(c.limit), color=colour,
+                linewidth=0.8, linestyle="-" if c.rotations else "--")
+    ax.axhline(0, color="0.5", linewidth=0.6)
+    for level in (-1, 1):
+        ax.axhline(level, color="0.3", linewidth=0.8, linestyle=":")
+    ax.set_xscale("log")
+    ax.set_ylabel("error / dt → 0 limit (%)")
+    ax.set_title(title)
+    ax.legend(loc="upper center", fontsize=6, bbox_to_anchor=(0.5, -0.16), ncol=1)
+
+
 def main():
     study = time_step.study()
-    fig, (ax, bx) = plt.subplots(1, 2, figsize=(10.0, 4.2))
-    colours = style.ordered_colours(4)
+    fig, (ax, bx, cx) = plt.subplots(1, 3, figsize=(12.5, 4.2))
+    draw_errors(ax, study, ["μeff (pressing contacts)"], "(a) μeff, mean of the packings ± 2 s.e.;\n"
+                "lines: the fitted C dt², dotted: ±1 %")
+    draw_errors(bx, study, ["net friction |ΣT|/ΣN", "sliding ratio Rs"],
+                "(b) net friction and sliding ratio (rotations free)")
     cases = sorted({(c.mu, c.rotations) for c in study}, key=lambda k: (k[0], not k[1]))
-    colour = {case: colours[i] for i, case in enumerate(cases)}
-    markers = {"μeff (pressing contacts)": "o", "sliding ratio Rs": "D", "net friction |ΣT|/ΣN": "^"}
+    colours = dict(zip(cases, style.ordered_colours(len(cases))))
     for c in study:
-        x = c.dt_fractions
-        if c.statistic in markers:
-            if c.limit == 0.0:  # (no relative error of a statistic whose limit is 0)
-                continue
-            rel = np.abs(c.errors) / abs(c.limit)
-            noise = 2 * c.noise / abs(c.limit)
-            shown = rel > 0  # (a log scale: an error of exactly 0 is left out)
-            filled = c.resolved & shown
-            empty = ~c.resolved & shown
-            col = colour[(c.mu, c.rotations)]
-            order = f", order {c.order:.1f}" if np.isfinite(c.order) else ""
-            ax.plot(x[:-2][shown[:-2]], rel[:-2][shown[:-2]], color=col, linewidth=0.8,
-                    linestyle="-" if c.rotations else "--")
-            ax.scatter(x[:-2][filled[:-2]], rel[:-2][filled[:-2]], color=col,
-                       marker=markers[c.statistic], zorder=3,
-                       label=f"{c.statistic}, {c.case}{order}")
-            ax.scatter(x[:-2][empty[:-2]], rel[:-2][empty[:-2]], facecolors="none",
-                       edgecolors=col, marker=markers[c.statistic], zorder=3)
-            ax.plot(x[:-2][noise[:-2] > 0], noise[:-2][noise[:-2] > 0], color=col, linewidth=0.5,
-                    linestyle=":")
-        else:
-            col = colour[(c.mu, c.rotations)]
-            order = f", order {c.order:.2f}" if np.isfinite(c.order) else ""
-            bx.plot(x, c.errors, color=col, marker="s" if not c.rotations else "o",
-                    linestyle="-" if c.rotations else "--", label=f"{c.case}{order}")
+        if c.limit != 0.0:
+            continue
+        cx.plot(c.dt_fractions, c.errors, color=colours[(c.mu, c.rotations)],
+                marker="o" if c.rotations else "s", linestyle="-" if c.rotations else "--",
+                label=f"{c.case}, order {c.order:.2f}")
+    ref = np.array([c.dt_fractions[0], c.dt_fractions[-1]])
+    cx.plot(ref, 3e-4 * (ref / ref[0]) ** 2, color="0.4", linewidth=0.8, linestyle="-.",
+            label=r"$\propto dt^2$")
+    cx.axhline(1e-4, color="0.3", linewidth=0.8, linestyle=":")
+    cx.text(ref[0], 1.1e-4, "SPEC §4: 1e-4", fontsize=7, color="0.3", ha="right", va="bottom")
+    cx.set_xscale("log")
+    cx.set_yscale("log")
+    cx.set_ylabel("largest ledger residual / W_vane")
+    cx.set_title("(c) the energy ledger, mean of the packings")
+    cx.legend(loc="upper center", fontsize=6, bbox_to_anchor=(0.5, -0.16), ncol=1)
     default = time_step.DEFAULT_DT_FRACTION
-    for a in (ax, bx):
-        a.set_xscale("log")
-        a.set_yscale("log")
-        a.axvline(default, color="0.6", linewidth=0.8)
+    for a in (ax, bx, cx):
         a.set_xlabel(r"time step $dt / t_c$")
-    ref = np.array([0.08, 0.005])
-    ax.plot(ref, 0.02 * (ref / 0.08) ** 2, color="0.4", linewidth=0.8, linestyle="-.",
-            label=r"$\propto dt^2$")
-    ax.axhline(0.01, color="0.3", linewidth=0.8, linestyle=":")
-    ax.text(0.08, 0.0105, "1 %", fontsize=7, color="0.3", ha="right", va="bottom")
-    ax.set_ylabel("|error| / dt → 0 limit (mean of the packings)")
-    ax.set_title("(a) probe statistics; filled: the error exceeds twice its standard error\n"
-                 "over the packings (dotted: that level)")
-    ax.legend(loc="upper center", fontsize=6, bbox_to_anchor=(0.5, -0.16), ncol=2)
-    bx.axhline(1e-4, color="0.3", linewidth=0.8, linestyle=":")
-    bx.text(0.08, 1.1e-4, "SPEC §4: 1e-4", fontsize=7, color="0.3", ha="right", va="bottom")
-    bx.plot(ref, 3e-4 * (ref / 0.08) ** 2, color="0.4", linewidth=0.8, linestyle="-.",
-            label=r"$\propto dt^2$")
-    bx.set_ylabel("largest ledger residual / W_vane")
-    bx.set_title("(b) the energy ledger, mean of the packings")
-    bx.legend(loc="upper center", fontsize=6, bbox_to_anchor=(0.5, -0.16), ncol=1)
-    for a in (ax, bx):
-        a.text(default, a.get_ylim()[0], " default tc/50", rotation=90, fontsize=7, color="0.4",
-               va="bottom", ha="right")
+        a.axvline(default, color="0.6", linewidth=0.8)
+        a.annotate(" default tc/50", (default, 0.02), xycoords=("data", "axes fraction"),
+                   rotation=90, fontsize=7, color="0.4", va="bottom", ha="right")
     fig.suptitle("Time-step error of the runs of fig. 8 (μ' = 0.2, 500 rpm), "
                  f"{study[0].values.shape[1]} packings per point", fontsize=9, y=1.04)
     fig.subplots_adjust(wspace=0.3)

@@ -54,9 +54,12 @@ CAPTIONS = {
              "500 rpm, rotations free, one packing).",
     "convergence": "The time-step error of the runs of fig. 8 (μ' = 0.2, 500 rpm, until every "
                    "bead has left the vane or 0.1 s) at μ = 0.3 and 0.8, rotations free and "
-                   "blocked, with dt from tc/12.5 to tc/400 (default tc/50): (a) the relative "
-                   "error of μeff, the net friction and Rs against their dt → 0 limits, (b) the "
-                   "energy ledger's residual (docs/time-step.md).",
+                   "blocked, with dt from tc/12.5 to tc/400 (default tc/50): the error of (a) "
+                   "μeff and (b) the net friction and the sliding ratio Rs, relative to their "
+                   "dt → 0 limits (mean over the packings of each run's value minus its own "
+                   "limit, ± twice the standard error; lines: the fitted C dt²), and (c) the "
+                   "energy ledger's largest residual over a run, relative to the vane's work "
+                   "(docs/time-step.md).",
     "fig12": "Frictional dissipation Ef (all contacts, cumulated) plus rotational kinetic energy "
              "Er when the beads' mean radial position reaches 166 R, μ' = 0.4, one packing per "
              "point; (b) the same divided by the work W the vane has done by then.",

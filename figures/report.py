@@ -5,6 +5,8 @@ from __future__ import annotations
 import datetime
 import math
 
+import numpy as np
+
 import claims
 import readings
 import time_step
@@ -146,36 +148,47 @@ def net_section(net, missing: str) -> list[str]:
 def time_step_section(study) -> list[str]:
     """The convergence study: each statistic's error at the default dt (figures/time_step.py)."""
     n = study[0].values.shape[1]
+    default = time_step.DEFAULT_DT_FRACTION
+    runs = sum(c.values.size for c in study if c.statistic == time_step.STATISTICS[0].name)
     lines = ["## The time step: how far the default dt is from dt → 0", "",
              "![convergence](convergence.png)", "", readings.CAPTIONS["convergence"], "",
-             f"Runs: {study[0].values.size * len({(c.mu, c.rotations) for c in study})} of "
-             f"`experiments/convergence.toml` ({n} packings per point). Error at tc/50: the mean "
-             "over the packings of the run's value minus its own dt → 0 limit (Richardson, from "
-             f"{time_step.dt_label(study[0].dt_fractions[-2])} and "
-             f"{time_step.dt_label(study[0].dt_fractions[-1])}, order 2 assumed), with twice its "
-             "standard error; order: least-squares slope of log|error| against log dt over the "
-             "steps where the error exceeds twice its standard error (— where fewer than two do).",
-             "", "| statistic | case | at tc/50 | dt → 0 | error at tc/50 | ± 2 s.e. | order |",
+             f"Runs: {runs} of `experiments/convergence.toml` ({n} packings per point, dt from "
+             f"{time_step.dt_label(study[0].dt_fractions[0])} to "
+             f"{time_step.dt_label(study[0].dt_fractions[-1])}). Every packing's values at all the "
+             "steps are fitted at once with its own dt → 0 limit and a common C dt² (the "
+             "scheme's order); the error at tc/50 is C (tc/50)², with twice its standard error "
+             "from the fit's residuals (the flow's run-to-run noise). A first-order term B dt, "
+             "fitted beside C dt², is given at tc/50 the same way: a scheme of first order would "
+             "show there. Steps resolved: where the mean error over the packings stands above "
+             "twice its standard error.", "",
+             "| statistic | case | at tc/50, mean | dt → 0 | error at tc/50 | first-order term at tc/50 | steps resolved |",
              "|---|---|---|---|---|---|---|"]
+    ledger = []
     for c in study:
-        k = c.at(time_step.DEFAULT_DT_FRACTION)
-        value = float(c.values[k].mean())
-        order = f"{c.order:.2f}" if math.isfinite(c.order) else "—"
+        value = float(np.nanmean(c.values[c.at(default)]))
         if c.limit == 0.0:   # the ledger residual: an error itself
-            lines.append(f"| {c.statistic} | {c.case} | {value:.2e} | 0 | {value:.2e} | "
-                         f"{2 * c.noise[k]:.1e} | {order} |")
-        else:
-            rel, noise = c.relative_error_at_default()
-            lines.append(f"| {c.statistic} | {c.case} | {value:.4f} | {c.limit:.4f} | "
-                         f"{100 * rel:+.2f} % | {100 * noise:.2f} % | {order} |")
-    within = [c for c in study if c.limit != 0.0]
-    worst = max(abs(c.relative_error_at_default()[0]) + c.relative_error_at_default()[1]
-                for c in within)
-    lines += ["", f"Every probe statistic at tc/50 lies within {100 * worst:.2f} % of its dt → 0 "
-              "limit, the noise included (SPEC asks for 1 %)." if worst < 0.01 else
-              f"Not every probe statistic lies within 1 % of its dt → 0 limit at tc/50: the "
-              f"largest error, the noise included, is {100 * worst:.2f} %.", ""]
-    return lines
+            ledger.append(c)
+            continue
+        error, se = c.error_at(default)
+        b, b_se = c.first_order_at(default)
+        name = c.statistic.replace("|", "\\|")
+        lines.append(f"| {name} | {c.case} | {value:.4f} | {c.limit:.4f} | "
+                     f"{100 * error:+.3f} % ± {200 * se:.3f} % | {100 * b:+.2f} % ± {200 * b_se:.2f} % | "
+                     f"{int(c.resolved.sum())} of {len(c.dt_fractions)} |")
+    within = [abs(c.error_at(default)[0]) + 2 * c.error_at(default)[1] for c in study if c.limit != 0.0]
+    lines += ["", (f"Every probe statistic lies within {100 * max(within):.2f} % of its dt → 0 limit "
+                   "at tc/50, twice the standard error included (SPEC asks for 1 %)."
+                   if max(within) < 0.01 else
+                   f"Not every probe statistic lies within 1 % of its dt → 0 limit at tc/50: the "
+                   f"largest error, twice its standard error included, is {100 * max(within):.2f} %."),
+              "", "The energy ledger's largest residual over a run, relative to the vane's work "
+              "(mean of the packings), and its order (least-squares slope of log residual against "
+              "log dt over all the steps):", "",
+              "| case | at tc/50 | at " + time_step.dt_label(study[0].dt_fractions[-1]) + " | order |",
+              "|---|---|---|---|"]
+    for c in ledger:
+        lines.append(f"| {c.case} | {c.errors[c.at(default)]:.2e} | {c.errors[-1]:.2e} | {c.order:.2f} |")
+    return lines + [""]
 
 
 def companion_section(companion) -> list[str]:

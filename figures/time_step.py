@@ -1,13 +1,22 @@
 """The time-step error of the headline numbers, from the runs of experiments/convergence.toml
-(docs/time-step.md): each statistic at every dt, its dt -> 0 limit by Richardson extrapolation,
-its error at the default dt with the run-to-run noise of the packings, and its order of
-convergence where the error stands above that noise.
+(docs/time-step.md): each statistic at every dt, its dt -> 0 limit, its error at the default dt
+with the run-to-run noise of the packings, and whether a first-order term is left.
 
 The flow is chaotic from its first milliseconds: runs of one packing at two time steps part ways,
 and a statistic of a run is its dt -> 0 value plus a time-step error plus a noise of the flow
-that does not fall with dt. The error is estimated packing by packing (the packings are the
-same at every dt), and its mean over the packings is told from zero only where it exceeds twice
-its standard error.
+that does not fall with dt. The packings are the same at every dt, so each has its own limit:
+the values S_k(h) of packing k at the steps h = dt/tc are fitted by least squares with
+
+    S_k(h) = a_k + C h^2        (the scheme's order, engine/contact_law.hpp)
+
+over all the steps at once: the error at the default dt, C h^2, is then known far better than
+from any two steps (the coarse steps, where the error is largest, weigh the most), and its
+standard error follows from the fit's residuals, which are the flow's noise. A first-order term
+is looked for with S_k(h) = a_k + B h + C h^2: a scheme of first order shows as a B unlike 0.
+The error at each step, for the figure, is the mean over the packings of S_k(h) - a_k.
+
+The ledger's residual is an error itself (its limit is 0), of every run on its own: its order is
+the least-squares slope of log residual against log h.
 """
 from __future__ import annotations
 
@@ -20,7 +29,6 @@ import vanedem_data as vd
 
 EXPERIMENT = "convergence"
 DEFAULT_DT_FRACTION = 0.02  # dt = tc/50 (experiments/paper.toml)
-ASSUMED_ORDER = 2  # of the Richardson extrapolation: the scheme's (contact_law.hpp)
 
 
 def ledger_residual(run: vd.RunData) -> float:
@@ -35,10 +43,10 @@ def ledger_residual(run: vd.RunData) -> float:
 
 @dataclass(frozen=True)
 class Statistic:
-    name: str       # as the report writes it
+    name: str        # as the report writes it
     measure: object  # RunData -> float
     free_only: bool  # defined with rotations free only (Rs, the net friction)
-    signed: bool     # an estimate with a dt -> 0 limit to find (False: an error itself, whose limit is 0)
+    signed: bool     # an estimate with a dt -> 0 limit to find (False: an error, whose limit is 0)
 
 
 STATISTICS = [
@@ -50,43 +58,75 @@ STATISTICS = [
 
 
 @dataclass
+class Fit:
+    """Least-squares fit of S_k(h) = a_k + sum_j c_j h^p_j over packings k and steps h."""
+    limits: np.ndarray  # [packing]: a_k
+    coefficients: dict  # power p -> (c, standard error)
+    noise: float        # standard deviation of the residuals (the flow's noise of one run)
+
+
+def fit(fractions, values, powers) -> Fit:
+    """values [step, packing]; the packings' own levels a_k and common coefficients of h^p."""
+    steps, packings = values.shape
+    rows, target = [], []
+    for i in range(steps):
+        for k in range(packings):
+            if not math.isfinite(values[i, k]):
+                continue
+            level = [1.0 if k == q else 0.0 for q in range(packings)]
+            rows.append(level + [fractions[i] ** p for p in powers])
+            target.append(values[i, k])
+    a, y = np.array(rows), np.array(target)
+    solution, *_ = np.linalg.lstsq(a, y, rcond=None)
+    dof = len(y) - a.shape[1]
+    residual = y - a @ solution
+    sigma = math.sqrt(float(residual @ residual) / dof) if dof > 0 else math.nan
+    covariance = sigma ** 2 * np.linalg.pinv(a.T @ a)
+    coefficients = {p: (float(solution[packings + j]), math.sqrt(covariance[packings + j, packings + j]))
+                    for j, p in enumerate(powers)}
+    return Fit(solution[:packings], coefficients, sigma)
+
+
+@dataclass
 class Convergence:
     """One statistic in one case (μ, rotations) over the time steps."""
     statistic: str
     mu: float
     rotations: bool
     dt_fractions: np.ndarray  # dt / tc, decreasing
-    values: np.ndarray        # [dt, packing]
-    limit: float              # dt -> 0, mean over the packings (0 for an error statistic)
-    errors: np.ndarray        # [dt]: mean over the packings of value - limit (packing by packing)
-    noise: np.ndarray         # [dt]: standard error of that mean
-    order: float              # least-squares order over the errors resolved above the noise; NaN if < 2
-    resolved: np.ndarray      # [dt] bool: |error| > 2 noise (for an error statistic: > 0)
+    values: np.ndarray        # [step, packing]
+    limit: float              # dt -> 0, mean over the packings of a_k (0 for an error statistic)
+    errors: np.ndarray        # [step]: mean over the packings of S_k(h) - a_k (the residual itself
+                              # for an error statistic)
+    noise: np.ndarray         # [step]: standard error of that mean
+    second_order: tuple = (math.nan, math.nan)  # C and its standard error (S_k = a_k + C h^2)
+    first_order: tuple = (math.nan, math.nan)   # B and its standard error (a_k + B h + C h^2)
+    order: float = math.nan   # error statistics only: slope of log residual against log h
 
     @property
     def case(self) -> str:
         return f"μ = {self.mu:g}, rotations {'free' if self.rotations else 'blocked'}"
 
+    @property
+    def resolved(self) -> np.ndarray:
+        """[step]: the mean error stands above twice its standard error."""
+        if self.limit == 0.0:
+            return self.errors > 0
+        return np.abs(self.errors) > 2 * self.noise
+
     def at(self, dt_fraction: float) -> int:
         return int(np.argmin(np.abs(self.dt_fractions - dt_fraction)))
 
-    def relative_error_at_default(self) -> tuple[float, float]:
-        """(error, 2 noise) at the default dt, relative to the limit (for an error statistic:
-        the value itself and 0)."""
-        k = self.at(DEFAULT_DT_FRACTION)
-        if self.limit == 0.0:
-            return float(self.errors[k]), 0.0
-        return float(self.errors[k] / abs(self.limit)), float(2 * self.noise[k] / abs(self.limit))
+    def error_at(self, dt_fraction: float) -> tuple[float, float]:
+        """The fitted error C h^2 at a step, relative to the limit, and its standard error."""
+        c, se = self.second_order
+        scale = dt_fraction ** 2 / abs(self.limit)
+        return c * scale, se * scale
 
-
-def fitted_order(dt_fractions, errors, resolved) -> float:
-    """Least-squares slope of log|error| against log dt over the resolved points; NaN if fewer
-    than two."""
-    keep = resolved & (np.abs(errors) > 0)
-    if keep.sum() < 2:
-        return math.nan
-    slope, _ = np.polyfit(np.log(dt_fractions[keep]), np.log(np.abs(errors[keep])), 1)
-    return float(slope)
+    def first_order_at(self, dt_fraction: float) -> tuple[float, float]:
+        """The first-order term B h at a step, relative to the limit, and its standard error."""
+        b, se = self.first_order
+        return b * dt_fraction / abs(self.limit), se * dt_fraction / abs(self.limit)
 
 
 def study(runs=None) -> list[Convergence]:
@@ -110,27 +150,28 @@ def study(runs=None) -> list[Convergence]:
     return out
 
 
+def _mean_and_error(deviations):
+    """Mean over the packings (axis 1) and its standard error."""
+    n = np.isfinite(deviations).sum(axis=1)
+    mean = np.nanmean(deviations, axis=1)
+    spread = np.nanstd(deviations, axis=1, ddof=1) if deviations.shape[1] > 1 else np.zeros(len(mean))
+    return mean, spread / np.sqrt(np.maximum(n, 1))
+
+
 def converge(stat: Statistic, mu, rotations, fractions, values) -> Convergence:
-    """Limit, errors, noise and order of one statistic (values [dt, packing], dt decreasing)."""
-    n = values.shape[1]
-    if stat.signed:
-        # Richardson from the two finest steps (a factor 2 apart), packing by packing
-        finest, next_ = values[-1], values[-2]
-        assert math.isclose(fractions[-2], 2 * fractions[-1])
-        limit_per_packing = finest + (finest - next_) / (2 ** ASSUMED_ORDER - 1)
-        deviations = values - limit_per_packing
-        errors = deviations.mean(axis=1)
-        noise = deviations.std(axis=1, ddof=1) / math.sqrt(n) if n > 1 else np.zeros(len(fractions))
-        limit = float(limit_per_packing.mean())
-        resolved = np.abs(errors) > 2 * noise
-        resolved[-2:] = False  # the points the limit is made of
-    else:
-        errors = values.mean(axis=1)
-        noise = values.std(axis=1, ddof=1) / math.sqrt(n) if n > 1 else np.zeros(len(fractions))
-        limit = 0.0
-        resolved = errors > 0
-    return Convergence(stat.name, mu, rotations, fractions, values, limit, errors, noise,
-                       fitted_order(fractions, errors, resolved), resolved)
+    """Limit, errors, noise, and the fitted terms of one statistic (values [step, packing])."""
+    if not stat.signed:
+        mean, error = _mean_and_error(values)
+        keep = mean > 0
+        order = (float(np.polyfit(np.log(fractions[keep]), np.log(mean[keep]), 1)[0])
+                 if keep.sum() >= 2 else math.nan)
+        return Convergence(stat.name, mu, rotations, fractions, values, 0.0, mean, error,
+                           order=order)
+    second = fit(fractions, values, [2])
+    first = fit(fractions, values, [1, 2])
+    mean, error = _mean_and_error(values - second.limits[np.newaxis, :])
+    return Convergence(stat.name, mu, rotations, fractions, values, float(second.limits.mean()),
+                       mean, error, second.coefficients[2], first.coefficients[1])
 
 
 def local_orders(c: Convergence) -> list[float]:
@@ -141,4 +182,3 @@ def local_orders(c: Convergence) -> list[float]:
 
 def dt_label(fraction: float) -> str:
     return f"tc/{1 / fraction:g}"
-

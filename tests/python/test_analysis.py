@@ -165,36 +165,52 @@ def _study_values(fractions, law, packings=3, noise=0.0, seed=0):
                      for h in fractions])
 
 
-def test_convergence_recovers_the_limit_and_the_order():
-    """S(h) = S0 + C h^2 + (the packing's own level): Richardson from the two finest steps is
-    exact for it, so the errors are C h^2 and the fitted order 2."""
+def test_convergence_recovers_the_limit_and_the_error():
+    """S(h) = S0 + C h^2 + (the packing's own level): the fit of a_k + C h^2 is exact for it, so
+    the limits are S0 + the levels, the errors C h^2, and no first-order term is found."""
     import time_step
     fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
     S0, C = 0.45, -3.0
     values = _study_values(fractions, lambda h: S0 + C * h ** 2)
-    stat = time_step.STATISTICS[0]
-    c = time_step.converge(stat, 0.8, True, fractions, values)
+    c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
     assert c.limit == pytest.approx(S0 + np.mean([0.01, -0.02, 0.005]), abs=1e-12)
     np.testing.assert_allclose(c.errors, C * fractions ** 2, rtol=1e-9, atol=1e-15)
-    assert c.order == pytest.approx(2.0, abs=1e-9)
-    rel, noise = c.relative_error_at_default()
-    assert rel == pytest.approx(C * 0.02 ** 2 / c.limit, rel=1e-9)
-    assert noise == pytest.approx(0.0, abs=1e-12)
+    assert c.second_order[0] == pytest.approx(C, rel=1e-9)
+    error, noise = c.error_at(0.02)
+    assert error == pytest.approx(C * 0.02 ** 2 / c.limit, rel=1e-9)
+    assert noise == pytest.approx(0.0, abs=1e-9)
+    assert c.first_order[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_convergence_finds_a_first_order_term():
+    """A scheme of first order, S(h) = S0 + B h with noise: the fit with B finds it, within its
+    standard error."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    B = -2.0   # the old scheme's mu_eff at mu = 0.8 drifted about so (docs/time-step.md)
+    values = _study_values(fractions, lambda h: 0.45 + B * h, noise=0.002, seed=3)
+    c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
+    b, se = c.first_order
+    assert abs(b - B) < 3 * se
+    assert abs(b) > 3 * se   # and it stands out of the noise
 
 
 def test_convergence_tells_noise_from_an_error():
-    """No time-step error, only the flow's noise, different at every dt: no error is resolved
-    above twice its standard error (but by chance), and no order is claimed."""
+    """No time-step error, only the flow's noise, different at every dt: the fitted C h^2 at the
+    default dt is within three standard errors of 0 (but by chance), and few steps' errors stand
+    above twice their standard error."""
     import time_step
     fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
-    resolved = 0
+    within, resolved = 0, 0
     for seed in range(20):
         values = _study_values(fractions, lambda h: 0.45, noise=0.003, seed=seed)
         c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
+        error, noise = c.error_at(0.02)
+        within += abs(error) < 3 * noise
         resolved += int(c.resolved.sum())
-        assert not c.resolved[-2:].any()   # the limit's own points are never "resolved"
-    # with 3 packings, |mean| > 2 s.e. has a chance of about 18 % (Student t, 2 dof) per point
-    assert resolved < 0.35 * 20 * 4
+    assert within >= 18
+    # with 3 packings, |mean| > 2 s.e. has a chance of about 18 % (Student t, 2 dof) per step
+    assert resolved < 0.35 * 20 * 6
 
 
 def test_ledger_statistic_is_the_residual_itself():
