@@ -82,6 +82,13 @@ void Simulation::step() {
 
 // The partial steps' impulses (partial_step.hpp), with the closing half kick: in the order of the
 // ranges and, within one, of the contacts, so that the sums do not depend on timing.
+Simulation::WallPlane Simulation::turning_plane(const TurningFrame& frame, double offset, const Vec3& normal) const {
+  const double h = 0.5 * d_.dt;
+  const Vec3 z_cross_normal(-normal.y(), normal.x(), 0.0);
+  const Vec3 normal_mid = normal - h * vane_.omega * z_cross_normal;
+  return {frame, normal, normal_mid, z_cross_normal, Vec3(-normal_mid.y(), normal_mid.x(), 0.0), offset};
+}
+
 void Simulation::apply_impulses() {
   const double inv_mass = 1.0 / d_.mass, inv_inertia = 1.0 / d_.inertia;
   for (const ThreadPart& part : parts_)
@@ -352,60 +359,65 @@ void Simulation::release_pair(int q, ThreadPart& part) {
   neighbours_.touching()[q] = 0;
 }
 
-// A bead against a plane turning with the vanes (a vane or the disc), its record in the plane's
-// turning frame, so that the spring turns with the plane (the paper's rotation matrix). The
-// kinematics as for the pairs (pair_forces): the dashpot on the predicted velocity at t, the
-// slip at t - dt/2, with the plane and the contact point of then (the plane's normal turned back
-// by Omega dt/2 about z, to second order).
-void Simulation::wall_contact(int k, const WallPlane& plane, const ContactParams& law, ContactKind kind,
-                              WallContact& wc, ThreadPart& part, const char* what, double began_at,
-                              bool natural_onset) {
-  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt;
+// A bead against a plane turning with the vanes (a vane or the disc), in two parts, so that the
+// vanes' contacts go through each in a loop of its own, as the pairs do (pair_forces): the
+// contact's geometry and kinematics, then its law, forces and record. The record is in the
+// plane's turning frame, so that the spring turns with the plane (the paper's rotation matrix).
+// The kinematics as for the pairs: the dashpot on the predicted velocity at t, the slip at
+// t - dt/2, with the plane and the contact point of then (the plane's normal turned back by
+// Omega dt/2 about z, to second order). The walls turn about z: the wall's velocity at a point c
+// of the plane is Omega z x c, whose normal part, Omega (z x c).n = -Omega c.(z x n), is
+// -Omega x.(z x n) for every c on the normal through the bead's centre x.
+Simulation::WallGeometry Simulation::wall_geometry(int k, const WallPlane& plane, const WallContact& wc,
+                                                   double began_at, ThreadPart& part, const char* what) {
+  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt, omega = vane_.omega;
   const Vec3& n = plane.normal;
+  const Vec3& n_mid = plane.normal_mid;
   const Vec3& x = beads_.position[k];
   const Vec3& v = beads_.velocity[k];
+  const Vec3& vp = predicted_velocity_[k];
   const double distance = x.dot(n) - plane.offset;
   const double overlap = R - distance;
   if (overlap > part.max_overlap) {
     part.max_overlap = overlap;
     if (overlap > blow_up_overlap_) part.fail(k, std::string("overlaps ") + what);
   }
-  const Vec3 wall_velocity = vane_.velocity_at(x - distance * n);  // of the contact point, lab frame
-  const double rate = -(predicted_velocity_[k] - wall_velocity).dot(n);
-  const Vec3& n_mid = plane.normal_mid;
+  WallGeometry g;
+  g.bead = k;
+  const Vec3 contact = x - distance * n;
+  g.wall_velocity = Vec3(-omega * contact.y(), omega * contact.x(), 0.0);
   const Vec3 x_mid = x - h * v;
-  const Vec3 wall_velocity_mid = vane_.velocity_at(x_mid - (x_mid.dot(n_mid) - plane.offset) * n_mid);
-  const Vec3 u = v - R * beads_.spin[k].cross(n_mid) - wall_velocity_mid;
+  const Vec3 contact_mid = x_mid - (x_mid.dot(n_mid) - plane.offset) * n_mid;
+  const Vec3 u = v - R * beads_.spin[k].cross(n_mid) - Vec3(-omega * contact_mid.y(), omega * contact_mid.x(), 0.0);
   Vec3 slip_rate = u - u.dot(n_mid) * n_mid;
   slip_rate -= slip_rate.dot(n) * n;
-  const bool onset = began_at >= 0.0;
-  const double in_contact = steps_ == 0 ? 0.0 : onset ? (1.0 - began_at) * dt : dt;
+  g.began_at = began_at;
+  g.in_contact = steps_ == 0 ? 0.0 : began_at >= 0.0 ? (1.0 - began_at) * dt : dt;
+  g.rate_at_onset = -v.dot(n) - omega * x_mid.dot(plane.z_cross_normal_mid);
+  if (wc.touching) {  // the dashpot's power at the last evaluation, on the overlap rate of then
+    const Vec3 n_before = 2.0 * n_mid - n, z_cross_n_before = 2.0 * plane.z_cross_normal_mid - plane.z_cross_normal;
+    g.damping_power_before = wc.damping_force * (-(2.0 * v - vp).dot(n_before) - omega * (x - dt * v).dot(z_cross_n_before));
+  }
   const Vec3 spring = wc.touching ? plane.frame.to_lab(wc.spring) : Vec3::Zero();
-  const ContactForce c = contact_force(law, {overlap, n, rate, slip_rate * in_contact, spring});
+  g.state = {overlap, n, -vp.dot(n) - omega * x.dot(plane.z_cross_normal), slip_rate * g.in_contact, spring};
+  return g;
+}
+
+void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const ContactParams& law, ContactKind kind,
+                          bool natural_onset, WallContact& wc, ThreadPart& part) {
+  const double R = p_.radius;
+  const int k = g.bead;
+  const Vec3& n = g.state.normal;
+  const ContactForce c = contact_force(law, g.state);
   force_[k] += c.force;
   torque_[k] += -R * n.cross(c.force);
   ContactEnergies& energy = part.energy[kind];
-  if (wc.touching) {  // the dashpot's power at the last evaluation, on the overlap rate of then
-    const Vec3 n_before = 2.0 * n_mid - n, x_before = x - dt * v;
-    const Vec3 wall_before = vane_.velocity_at(x_before - (x_before.dot(n_before) - plane.offset) * n_before);
-    energy.damping_power_before += wc.damping_force * -(2.0 * v - predicted_velocity_[k] - wall_before).dot(n_before);
-  }
-  energy.wall_power += c.force.dot(wall_velocity);
+  energy.damping_power_before += g.damping_power_before;
+  energy.wall_power += c.force.dot(g.wall_velocity);
   energy.friction += c.friction_loss;
   energy.damping_power += c.damping_power;
   energy.elastic += c.elastic_energy;
-  if (onset && steps_ > 0) {
-    // At the instant of a natural onset the force was the dashpot's alone, on the approach rate
-    // of the half step (before the contact acted); across an edge, the force was already on.
-    const double rate_at_onset = -(v - wall_velocity_mid).dot(n);
-    const double normal_at_onset = natural_onset ? normal_force(law, 0.0, rate_at_onset) : 0.0;
-    const Vec3 force_at_onset = natural_onset ? Vec3(normal_at_onset * n) : c.force;
-    const double power_at_onset = natural_onset ? normal_at_onset * rate_at_onset : c.damping_power;
-    const Vec3 impulse = partial_step_correction(in_contact, force_at_onset, c.force, h);
-    part.impulses.push_back({k, impulse, -R * n.cross(impulse)});
-    energy.damping += partial_step_correction(in_contact, power_at_onset, c.damping_power, h);
-    energy.wall_work += impulse.dot(wall_velocity);
-  }
+  if (g.began_at >= 0.0 && steps_ > 0) wall_onset(g, law, natural_onset, c, part, energy);
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
@@ -413,6 +425,22 @@ void Simulation::wall_contact(int k, const WallPlane& plane, const ContactParams
   wc.damping_power = c.damping_power;
   wc.spring = plane.frame.to_local(c.spring);
   wc.tangential_force = -law.kt * wc.spring;  // T = -Kt spring (contact_law.hpp)
+}
+
+// The partial step of a wall contact that began in this step (partial_step.hpp): at the instant
+// of a natural onset the force was the dashpot's alone, on the approach rate of the half step
+// (before the contact acted); across an edge, the force was already on.
+void Simulation::wall_onset(const WallGeometry& g, const ContactParams& law, bool natural, const ContactForce& c,
+                            ThreadPart& part, ContactEnergies& energy) {
+  const double h = 0.5 * d_.dt;
+  const Vec3& n = g.state.normal;
+  const double normal_at_onset = natural ? normal_force(law, 0.0, g.rate_at_onset) : 0.0;
+  const Vec3 force_at_onset = natural ? Vec3(normal_at_onset * n) : c.force;
+  const double power_at_onset = natural ? normal_at_onset * g.rate_at_onset : c.damping_power;
+  const Vec3 impulse = partial_step_correction(g.in_contact, force_at_onset, c.force, h);
+  part.impulses.push_back({g.bead, impulse, -p_.radius * n.cross(impulse)});
+  energy.damping += partial_step_correction(g.in_contact, power_at_onset, c.damping_power, h);
+  energy.wall_work += impulse.dot(g.wall_velocity);
 }
 
 // As release_pair, for a wall. A natural release (the overlap ended) ends on the dashpot's pull;
@@ -471,8 +499,7 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
   };
   for (int v = 0; v < count; ++v) {
     const TurningFrame blade = vane_.blade(v, time_), blade_before = vane_.blade(v, time_ - dt);
-    const Vec3 turn_z(-blade.normal.y(), blade.normal.x(), 0.0);  // z x normal
-    const WallPlane plane{blade, blade.normal, blade.normal - h * vane_.omega * turn_z, 0.0};
+    const WallPlane plane = turning_plane(blade, 0.0);
     std::vector<int>& now = part.on_vane[v];
     // The beads near the plane picked out first, without a branch (which would often be
     // mispredicted: near and far beads alternate).
@@ -496,6 +523,9 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
       }
     }
     if (find_leaving) leaving.resize(static_cast<std::size_t>(gone_count));
+    // The beads touching the vane: their contacts' geometry, then their law (wall_geometry).
+    std::vector<WallGeometry>& touching = part.wall_geometry;
+    touching.clear();
     for (int s = 0; s < near_count; ++s) {
       const int k = picked[s];
       const Vec3 q = blade.to_local(x[k]);
@@ -506,18 +536,19 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
         const Vec3 x_before = x[k] - dt * vel[k];
         onset = began(margins(blade_before.to_local(x_before), x_before), margins(q, x[k]));
       }
-      wall_contact(k, plane, wall_law_, kBeadVane, wc, part, "a vane", onset.fraction, onset.margin == 0);
+      touching.push_back(wall_geometry(k, plane, wc, onset.fraction, part, "a vane"));
+      touching.back().natural_onset = onset.margin == 0;
       wc.point = Vec3(q.x(), 0.0, q.z());
       now.push_back(k);
     }
+    for (const WallGeometry& g : touching)
+      wall_law(g, plane, wall_law_, kBeadVane, g.natural_onset, wall_[static_cast<std::size_t>(g.bead) * count + v], part);
     // Both lists are in increasing order: the beads of [first, last) in the last one and not in
     // this one lost their contact.
     const std::vector<int>& before = on_vane_[v];
     auto b = std::lower_bound(before.begin(), before.end(), first);
     const auto b_end = std::lower_bound(b, before.end(), last);
-    const Vec3 turn_z_before(-blade_before.normal.y(), blade_before.normal.x(), 0.0);
-    const WallPlane plane_before{blade_before, blade_before.normal,
-                                 blade_before.normal - h * vane_.omega * turn_z_before, 0.0};
+    const WallPlane plane_before = turning_plane(blade_before, 0.0);
     for (auto c = now.begin(); b != b_end; ++b) {
       while (c != now.end() && *c < *b) ++c;
       if (c != now.end() && *c == *b) continue;
@@ -538,7 +569,8 @@ void Simulation::disc_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, dt = d_.dt;
   const bool initial = steps_ == 0;
   const TurningFrame frame = vane_.frame(time_), frame_before = vane_.frame(time_ - dt);
-  const WallPlane plane{frame, frame.up, frame.up, disc_.z}, plane_before{frame_before, frame.up, frame.up, disc_.z};
+  const WallPlane plane = turning_plane(frame, disc_.z, frame.up),
+                  plane_before = turning_plane(frame_before, disc_.z, frame.up);
   for (int k = first; k < last; ++k) {
     WallContact& wc = disc_contact_[k];
     const Vec3& x = beads_.position[k];
@@ -552,7 +584,8 @@ void Simulation::disc_forces(int first, int last, ThreadPart& part) {
     }
     Crossing onset{-1.0, 0};
     if (!wc.touching && !initial) onset = began(disc_.touch_margins(x_before, R), disc_.touch_margins(x, R));
-    wall_contact(k, plane, disc_law_, kBeadDisc, wc, part, "the disc", onset.fraction, onset.margin == 0);
+    wall_law(wall_geometry(k, plane, wc, onset.fraction, part, "the disc"), plane, disc_law_, kBeadDisc,
+             onset.margin == 0, wc, part);
     wc.point = frame.to_local(x);
   }
 }

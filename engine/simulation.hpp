@@ -103,6 +103,32 @@ class Simulation {
   // What one thread of the force loop sums on its own: energies (J), the largest overlap (m),
   // the bead-bead contacts per radial bin, the forces on beads of later threads' ranges, and the
   // first blow-up it met (thrown once the threads are done).
+  // A plane turning with the vanes (a vane or the disc) at the evaluation: its frame, normal and
+  // offset (a bead at x is x.normal - offset from it), and its normal half a step before; z x
+  // normal at both times (the walls' velocities, wall_geometry).
+  struct WallPlane {
+    const TurningFrame& frame;
+    Vec3 normal, normal_mid;
+    Vec3 z_cross_normal, z_cross_normal_mid;
+    double offset;  // m
+  };
+  // The plane of a turning frame with the given normal (by default the frame's own: a vane's).
+  WallPlane turning_plane(const TurningFrame& frame, double offset, const Vec3& normal) const;
+  WallPlane turning_plane(const TurningFrame& frame, double offset) const {
+    return turning_plane(frame, offset, frame.normal);
+  }
+  // A bead's contact with a wall at this evaluation, before its law: the law's input, the wall's
+  // velocity at the contact point (m/s), the part of the step it lasted (s), and for a contact
+  // that began in this step (began_at >= 0, the part of the step before it did) the approach
+  // rate at that instant (m/s) and whether it began where the overlap did (natural_onset).
+  struct WallGeometry {
+    int bead;
+    ContactState state;
+    Vec3 wall_velocity;
+    double in_contact, began_at, rate_at_onset;
+    double damping_power_before = 0.0;  // W, the contact's dashpot at the last evaluation
+    bool natural_onset = true;
+  };
   struct Deferred {
     int bead;
     Vec3 force, torque;
@@ -125,6 +151,7 @@ class Simulation {
     std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
     std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch)
     std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
+    std::vector<WallGeometry> wall_geometry;  // the beads touching a vane (vane_forces' scratch)
     std::vector<int> pair_onsets;  // the touching pairs (index into pair_states) that began touching
     std::vector<double> onset_times;  // s, and the part of the step they were in contact
     long long newly_left;
@@ -133,23 +160,19 @@ class Simulation {
     void reset(double overlap_so_far);
     void fail(int bead, std::string what);
   };
-  // A plane turning with the vanes (a vane or the disc) at the evaluation: its frame, normal and
-  // offset (a bead at x is x.normal - offset from it), and its normal half a step before.
-  struct WallPlane {
-    const TurningFrame& frame;
-    Vec3 normal, normal_mid;
-    double offset;  // m
-  };
   void compute_forces();
   void pair_forces(int first, int last, ThreadPart& part);  // the pairs of beads [first, last)
   void release_pair(int q, ThreadPart& part);  // listed pair q stopped touching in this step
   void vane_forces(int first, int last, ThreadPart& part);
   void disc_forces(int first, int last, ThreadPart& part);
   // Bead k touches the plane now. began_at: for a contact that began in this step, the part of
-  // the step before it did (0 to 1), and natural_onset: it began where the overlap did, not at
-  // an edge; began_at < 0 for a contact that was on at the last evaluation too.
-  void wall_contact(int k, const WallPlane& plane, const ContactParams& law, ContactKind kind, WallContact& wc,
-                    ThreadPart& part, const char* what, double began_at, bool natural_onset);
+  // the step before it did (0 to 1); < 0 for a contact that was on at the last evaluation too.
+  WallGeometry wall_geometry(int k, const WallPlane& plane, const WallContact& wc, double began_at,
+                             ThreadPart& part, const char* what);
+  void wall_law(const WallGeometry& g, const WallPlane& plane, const ContactParams& law, ContactKind kind,
+                bool natural_onset, WallContact& wc, ThreadPart& part);
+  void wall_onset(const WallGeometry& g, const ContactParams& law, bool natural, const ContactForce& c,
+                  ThreadPart& part, ContactEnergies& energy);
   // Bead k's contact with the plane, on at the last evaluation (plane_before: the plane then),
   // ended in this step, `fraction` of the way through it; natural: where the overlap ended, not
   // at an edge.
