@@ -369,7 +369,7 @@ void Simulation::release_pair(int q, ThreadPart& part) {
 // of the plane is Omega z x c, whose normal part, Omega (z x c).n = -Omega c.(z x n), is
 // -Omega x.(z x n) for every c on the normal through the bead's centre x.
 Simulation::WallGeometry Simulation::wall_geometry(int k, const WallPlane& plane, const WallContact& wc,
-                                                   double began_at, ThreadPart& part, const char* what) {
+                                                   const Crossing& onset, ThreadPart& part, const char* what) {
   const double R = p_.radius, dt = d_.dt, h = 0.5 * dt, omega = vane_.omega;
   const Vec3& n = plane.normal;
   const Vec3& n_mid = plane.normal_mid;
@@ -391,8 +391,9 @@ Simulation::WallGeometry Simulation::wall_geometry(int k, const WallPlane& plane
   const Vec3 u = v - R * beads_.spin[k].cross(n_mid) - Vec3(-omega * contact_mid.y(), omega * contact_mid.x(), 0.0);
   Vec3 slip_rate = u - u.dot(n_mid) * n_mid;
   slip_rate -= slip_rate.dot(n) * n;
-  g.began_at = began_at;
-  g.in_contact = steps_ == 0 ? 0.0 : began_at >= 0.0 ? (1.0 - began_at) * dt : dt;
+  g.began_at = onset.fraction;
+  g.natural_onset = onset.margin == 0;
+  g.in_contact = steps_ == 0 ? 0.0 : g.began_at >= 0.0 ? (1.0 - g.began_at) * dt : dt;
   g.rate_at_onset = -v.dot(n) - omega * x_mid.dot(plane.z_cross_normal_mid);
   if (wc.touching) {  // the dashpot's power at the last evaluation, on the overlap rate of then
     const Vec3 n_before = 2.0 * n_mid - n, z_cross_n_before = 2.0 * plane.z_cross_normal_mid - plane.z_cross_normal;
@@ -404,7 +405,7 @@ Simulation::WallGeometry Simulation::wall_geometry(int k, const WallPlane& plane
 }
 
 void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const ContactParams& law, ContactKind kind,
-                          bool natural_onset, WallContact& wc, ThreadPart& part) {
+                          WallContact& wc, ThreadPart& part) {
   const double R = p_.radius;
   const int k = g.bead;
   const Vec3& n = g.state.normal;
@@ -417,7 +418,7 @@ void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const C
   energy.friction += c.friction_loss;
   energy.damping_power += c.damping_power;
   energy.elastic += c.elastic_energy;
-  if (g.began_at >= 0.0 && steps_ > 0) wall_onset(g, law, natural_onset, c, part, energy);
+  if (g.began_at >= 0.0 && steps_ > 0) wall_onset(g, law, c, part, energy);
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
@@ -430,9 +431,10 @@ void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const C
 // The partial step of a wall contact that began in this step (partial_step.hpp): at the instant
 // of a natural onset the force was the dashpot's alone, on the approach rate of the half step
 // (before the contact acted); across an edge, the force was already on.
-void Simulation::wall_onset(const WallGeometry& g, const ContactParams& law, bool natural, const ContactForce& c,
-                            ThreadPart& part, ContactEnergies& energy) {
+void Simulation::wall_onset(const WallGeometry& g, const ContactParams& law, const ContactForce& c, ThreadPart& part,
+                            ContactEnergies& energy) {
   const double h = 0.5 * d_.dt;
+  const bool natural = g.natural_onset;
   const Vec3& n = g.state.normal;
   const double normal_at_onset = natural ? normal_force(law, 0.0, g.rate_at_onset) : 0.0;
   const Vec3 force_at_onset = natural ? Vec3(normal_at_onset * n) : c.force;
@@ -536,13 +538,12 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
         const Vec3 x_before = x[k] - dt * vel[k];
         onset = began(margins(blade_before.to_local(x_before), x_before), margins(q, x[k]));
       }
-      touching.push_back(wall_geometry(k, plane, wc, onset.fraction, part, "a vane"));
-      touching.back().natural_onset = onset.margin == 0;
+      touching.push_back(wall_geometry(k, plane, wc, onset, part, "a vane"));
       wc.point = Vec3(q.x(), 0.0, q.z());
       now.push_back(k);
     }
     for (const WallGeometry& g : touching)
-      wall_law(g, plane, wall_law_, kBeadVane, g.natural_onset, wall_[static_cast<std::size_t>(g.bead) * count + v], part);
+      wall_law(g, plane, wall_law_, kBeadVane, wall_[static_cast<std::size_t>(g.bead) * count + v], part);
     // Both lists are in increasing order: the beads of [first, last) in the last one and not in
     // this one lost their contact.
     const std::vector<int>& before = on_vane_[v];
@@ -584,8 +585,7 @@ void Simulation::disc_forces(int first, int last, ThreadPart& part) {
     }
     Crossing onset{-1.0, 0};
     if (!wc.touching && !initial) onset = began(disc_.touch_margins(x_before, R), disc_.touch_margins(x, R));
-    wall_law(wall_geometry(k, plane, wc, onset.fraction, part, "the disc"), plane, disc_law_, kBeadDisc,
-             onset.margin == 0, wc, part);
+    wall_law(wall_geometry(k, plane, wc, onset, part, "the disc"), plane, disc_law_, kBeadDisc, wc, part);
     wc.point = frame.to_local(x);
   }
 }

@@ -9,6 +9,7 @@
 #include "contact_law.hpp"
 #include "neighbour_list.hpp"
 #include "params.hpp"
+#include "partial_step.hpp"
 #include "vane.hpp"
 
 namespace vanedem {
@@ -165,14 +166,15 @@ class Simulation {
   void release_pair(int q, ThreadPart& part);  // listed pair q stopped touching in this step
   void vane_forces(int first, int last, ThreadPart& part);
   void disc_forces(int first, int last, ThreadPart& part);
-  // Bead k touches the plane now. began_at: for a contact that began in this step, the part of
-  // the step before it did (0 to 1); < 0 for a contact that was on at the last evaluation too.
-  WallGeometry wall_geometry(int k, const WallPlane& plane, const WallContact& wc, double began_at,
+  // Bead k touches the plane now. onset: for a contact that began in this step, where in it (its
+  // fraction, the part of the step before it did, and which margin crossed: 0, the overlap, for
+  // a natural onset); fraction < 0 for a contact that was on at the last evaluation too.
+  WallGeometry wall_geometry(int k, const WallPlane& plane, const WallContact& wc, const Crossing& onset,
                              ThreadPart& part, const char* what);
   void wall_law(const WallGeometry& g, const WallPlane& plane, const ContactParams& law, ContactKind kind,
-                bool natural_onset, WallContact& wc, ThreadPart& part);
-  void wall_onset(const WallGeometry& g, const ContactParams& law, bool natural, const ContactForce& c,
-                  ThreadPart& part, ContactEnergies& energy);
+                WallContact& wc, ThreadPart& part);
+  void wall_onset(const WallGeometry& g, const ContactParams& law, const ContactForce& c, ThreadPart& part,
+                  ContactEnergies& energy);
   // Bead k's contact with the plane, on at the last evaluation (plane_before: the plane then),
   // ended in this step, `fraction` of the way through it; natural: where the overlap ended, not
   // at an edge.
