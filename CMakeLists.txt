@@ -41,6 +41,8 @@ add_library(vanedem_core STATIC
   engine/h5_reader.cpp
   engine/xdmf_writer.cpp
   engine/show.cpp
+  engine/lammps_export.cpp
+  engine/lammps_import.cpp
 )
 target_include_directories(vanedem_core PUBLIC engine ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
 target_link_libraries(vanedem_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES})

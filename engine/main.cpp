@@ -1,4 +1,6 @@
-// vanedem: the command line. `vanedem run EXPERIMENT.toml [--set section.key=value]... [-o OUT.h5] [--quiet]`
+// vanedem: the command line. `vanedem run EXPERIMENT.toml [--set section.key=value]... [-o OUT.h5] [--quiet]`,
+// `vanedem show|xdmf OUT.h5`, `vanedem export lammps EXPERIMENT.toml [--set ...]... -o DIR`,
+// `vanedem import lammps DIR -o OUT.h5` (docs/lammps.md).
 #include <unistd.h>
 
 #include <CLI/CLI.hpp>
@@ -7,6 +9,8 @@
 
 #include "config.hpp"
 #include "errors.hpp"
+#include "lammps_export.hpp"
+#include "lammps_import.hpp"
 #include "run.hpp"
 #include "show.hpp"
 #include "simulation.hpp"
@@ -69,6 +73,28 @@ int main(int argc, char** argv) {
   show->add_flag("--toml", show_options.toml, "also print the text of the experiment file");
   CLI::App* xdmf = app.add_subcommand("xdmf", "(re)write OUT.xmf beside a run's OUT.h5 for ParaView (runs with snapshots write it)");
   xdmf->add_option("file", run_file, "output of a run with snapshots (HDF5)")->required();
+  // LAMMPS (docs/lammps.md): the experiment as a LAMMPS run, and the run's outputs back as a run file.
+  CLI::App* export_cmd = app.add_subcommand("export", "write an experiment as another code's run (lammps)");
+  export_cmd->require_subcommand(1);
+  CLI::App* export_lammps = export_cmd->add_subcommand(
+      "lammps", "write a LAMMPS run of one experiment into DIR: data file, input deck, resolved parameters");
+  std::string export_dir;
+  vanedem::LammpsExportOptions lammps_options;
+  export_lammps->add_option("experiment", experiment, "experiment file (TOML)")->required();
+  export_lammps->add_option("--set", overrides, "override a key: section.key=value (TOML value), repeatable")
+      ->allow_extra_args(false);
+  export_lammps->add_option("-o,--output", export_dir, "run directory (created if missing)")->required();
+  export_lammps->add_option("--probe-every", lammps_options.probe_every,
+                            "steps between probe samples (0: one per series row)")->capture_default_str();
+  export_lammps->add_option("--check-every", lammps_options.check_every,
+                            "steps between the checks of beads leaving the vanes")->capture_default_str();
+  CLI::App* import_cmd = app.add_subcommand("import", "read another code's run into a run file (lammps)");
+  import_cmd->require_subcommand(1);
+  CLI::App* import_lammps = import_cmd->add_subcommand(
+      "lammps", "read the outputs of a LAMMPS run made from `vanedem export lammps` into OUT.h5");
+  std::string import_dir;
+  import_lammps->add_option("dir", import_dir, "the run directory")->required();
+  import_lammps->add_option("-o,--output", output, "output HDF5 file")->required();
   app.footer(keys_help());  // after the subcommands, which would inherit it
   try {
     app.parse(argc, argv);
@@ -86,6 +112,24 @@ int main(int argc, char** argv) {
       return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "vanedem: %s: %s\n", run_file.c_str(), e.what());
+      return 1;
+    }
+  }
+  if (export_lammps->parsed() || import_lammps->parsed()) {
+    const std::string& what = export_lammps->parsed() ? experiment : import_dir;
+    try {
+      if (export_lammps->parsed()) {
+        lammps_options.dir = export_dir;
+        vanedem::export_lammps(vanedem::load_experiment(experiment, overrides), lammps_options);
+      } else {
+        vanedem::import_lammps(import_dir, output);
+      }
+      return 0;
+    } catch (const vanedem::InputError& e) {
+      std::fprintf(stderr, "vanedem: %s\n", e.what());
+      return 2;
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "vanedem: %s: %s\n", what.c_str(), e.what());
       return 1;
     }
   }

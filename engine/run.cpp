@@ -12,6 +12,7 @@
 #include "errors.hpp"
 #include "h5_writer.hpp"
 #include "packing.hpp"
+#include "parameter_attributes.hpp"
 #include "recorder.hpp"
 #include "simulation.hpp"
 #include "version.hpp"
@@ -47,19 +48,6 @@ class TemporaryFile {
   std::string final_, temp_;
   bool committed_ = false;
 };
-
-void write_parameters(H5Writer& h5, const Params& p) {
-  for (const ParamKey& key : param_keys())
-    std::visit(
-        [&](auto member) {
-          using T = std::decay_t<decltype(p.*member)>;
-          if constexpr (std::is_same_v<T, bool>)
-            h5.attribute(key.name, static_cast<long long>(p.*member ? 1 : 0));
-          else
-            h5.attribute(key.name, p.*member);
-        },
-        key.member);
-}
 
 void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, const Recorder& rec,
                   const std::string& end_reason, double wall_time, double cpu_time) {

@@ -106,6 +106,9 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   const H5Reader h5(h5_path);
 
   out << "run " << h5_path << "\n\nprovenance\n";
+  // A run of another code read back (vanedem import lammps): whose run it is.
+  const auto engine = h5.text("engine");
+  if (engine) line(out, "engine", *engine);
   line(out, "engine_version", text_or_missing(h5, "engine_version"));
   line(out, "source_revision", text_or_missing(h5, "source_revision"));
   line(out, "experiment_file", text_or_missing(h5, "experiment_file"));
@@ -136,11 +139,14 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   line(out, "wall_time", number_or_missing(h5, "wall_time"), "s");
   if (h5.number("cpu_time")) line(out, "cpu_time", number_or_missing(h5, "cpu_time"), "s");
   if (h5.number("threads")) line(out, "threads", number_or_missing(h5, "threads"));
+  if (h5.number("lammps.mpi_ranks")) line(out, "mpi_ranks", number_or_missing(h5, "lammps.mpi_ranks"));
   line(out, "neighbour_builds", number_or_missing(h5, "neighbour_builds"));
   line(out, "max_overlap", number_or_missing(h5, "max_overlap"), "m");
   line(out, "bead_steps_per_second",
        steps && beads && wall && *wall > 0 ? fmt(*steps * *beads / *wall) : kMissing);
   line(out, "mu_eff_mean", number_or_missing(h5, "mu_eff_mean"), "", "(Σ|T| / ΣN in the probe)");
+  if (h5.number("mu_eff_all_mean"))
+    line(out, "mu_eff_all_mean", number_or_missing(h5, "mu_eff_all_mean"), "", "(the same over every contact, N <= 0 too)");
   if (h5.has_object("/series/probe_sum_Tx")) {  // the net friction |Σ_t ΣT| / Σ_t ΣN, from the series
     const auto t = h5.read("/series/time");
     const auto tx = h5.read("/series/probe_sum_Tx"), tz = h5.read("/series/probe_sum_Tz"),
@@ -164,16 +170,17 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   std::vector<std::string> energies = {"E_trans", "E_rot", "E_elastic", "E_friction", "E_damping", "W_vane"};
   if (h5.has_object("/series/W_disc")) energies.push_back("W_disc");
   energies.push_back("W_gravity");
-  bool have_series = h5.has_object("/series/time");
-  for (const auto& e : energies) have_series = have_series && h5.has_object("/series/" + e);
-  const std::vector<double> time = have_series ? h5.read("/series/time") : std::vector<double>{};
-  if (time.empty()) {
+  const bool have_time = h5.has_object("/series/time");
+  std::vector<std::string> present, absent;
+  for (const auto& e : energies) (h5.has_object("/series/" + e) ? present : absent).push_back(e);
+  const std::vector<double> time = have_time ? h5.read("/series/time") : std::vector<double>{};
+  if (time.empty() || (present.empty() && !engine)) {
     out << "\nenergies: (missing /series)\n";
   } else {
     out << "\nenergies at the last row, t = " << fmt(time.back())
         << " s (J, lab frame; E_friction, E_damping and the works cumulated since t = 0)\n";
     double supplied = 0, taken = 0, w_vane = 0;
-    for (const auto& e : energies) {
+    for (const auto& e : present) {
       const std::vector<double> v = h5.read("/series/" + e);
       line(out, e, fmt(v.back()), "J");
       // W_vane + W_disc + W_gravity = ΔE_trans + ΔE_rot + E_elastic + E_friction + E_damping
@@ -183,11 +190,17 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
       else taken += v.back();
       if (e == "W_vane") w_vane = v.back();
     }
-    const double residual = supplied - taken;
-    line(out, "ledger_residual", fmt(residual), "J",
-         std::string("(W_vane") + (energies.size() == 8 ? " + W_disc" : "") +
-             " + W_gravity − ΔE_trans − ΔE_rot − E_elastic − E_friction − E_damping)");
-    line(out, "ledger_residual/W_vane", w_vane != 0 ? fmt(residual / w_vane) : "nan");
+    for (const auto& e : absent)
+      line(out, e, kMissing, "", engine ? "(" + *engine + " cannot give it)" : "");
+    if (absent.empty()) {
+      const double residual = supplied - taken;
+      line(out, "ledger_residual", fmt(residual), "J",
+           std::string("(W_vane") + (energies.size() == 8 ? " + W_disc" : "") +
+               " + W_gravity − ΔE_trans − ΔE_rot − E_elastic − E_friction − E_damping)");
+      line(out, "ledger_residual/W_vane", w_vane != 0 ? fmt(residual / w_vane) : "nan");
+    } else {
+      line(out, "ledger_residual", kMissing, "", "(needs every energy above)");
+    }
   }
 
   if (options.toml) {

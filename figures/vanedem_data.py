@@ -49,6 +49,21 @@ def figure_runs(figure: str) -> list[tuple[sweeps.Run, "RunData"]]:
 
 # -------------------------------------------------------------------------------- run files
 
+class Series(dict):
+    """The /series datasets of a run file; a missing one raises MissingSeries naming it (a run
+    of another code, e.g. LAMMPS through `vanedem import lammps`, lacks what that code cannot
+    give: docs/lammps.md)."""
+
+    def __init__(self, path, engine, datasets):
+        super().__init__(datasets)
+        self.path, self.engine = path, engine
+
+    def __missing__(self, name):
+        why = (f"{self.engine} cannot give it (docs/lammps.md)" if self.engine != "vanedem"
+               else "the run was made by an engine older than that series; remake it")
+        raise MissingSeries(f"{self.path}: no /series/{name}: {why}")
+
+
 class RunData:
     """One run file, read lazily."""
 
@@ -56,8 +71,14 @@ class RunData:
         self.path = Path(path)
         with h5py.File(self.path, "r") as f:
             self.attrs = {k: _plain(v) for k, v in f.attrs.items()}
-            self.series = {k: f["series"][k][()] for k in f["series"]}
+            self.series = Series(self.path, self.engine, {k: f["series"][k][()] for k in f["series"]})
             self.has_snapshots = "snapshots" in f
+
+    @property
+    def engine(self) -> str:
+        """Whose run it is: "vanedem", or the other code's root attribute `engine`
+        (e.g. "lammps 29 Sep 2021 - Update 2")."""
+        return str(self.attrs.get("engine", "vanedem"))
 
     def __getitem__(self, key):
         return self.attrs[key]
