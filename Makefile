@@ -5,6 +5,7 @@
 #   make check           C++ tests (ctest) and Python tests and claim checks (pytest)
 #   make check SANITIZE=1  the C++ tests built with AddressSanitizer + UBSan (in build-asan/)
 #   make figures         every figure and figures/out/REPORT.md (see mk/figures.mk)
+#   make figures ENGINE=lammps   the runs through LAMMPS, figures in figures/out/lammps (mk/lammps.mk)
 #   make fuzz            the libFuzzer targets of the TOML and CSV readers, 60 s each (mk/fuzz.mk)
 #   make clean           remove build products (not the runs: make clean-runs)
 
@@ -47,7 +48,13 @@ ifneq ($(BUILD),build)
 $(VANEDEM): $(BUILD)/bin/vanedem
 endif
 
-PY = $(shell tools/find-python)
+# The Python interpreter with numpy, matplotlib, h5py and pytest (tools/find-python), looked for
+# when a recipe first needs it and then kept. On a fresh machine there is none yet: the packages
+# are installed then (tools/install-deps), before anything else; if that cannot be done, its
+# command to run and one line of make's say so.
+PY = $(eval PY := $(or $(shell tools/find-python 2>/dev/null),$(shell tools/install-deps >&2 && tools/find-python),\
+  $(error no Python interpreter with numpy, matplotlib, h5py and pytest: install the packages \
+  (tools/install-deps) and run make again)))$(PY)
 
 check-cpp: $(BUILD)/bin/vanedem
 	$(call CMAKE_BUILD)
@@ -79,7 +86,4 @@ clean-runs:
 -include mk/fuzz.mk
 -include mk/animation.mk
 -include mk/spreader.mk
-
-# The generated make fragments of the experiments need Python: on a fresh machine the packages
-# are installed first (make remakes these fragments before anything else).
-$(addprefix build/mk/,$(addsuffix .mk,$(RUN_EXPERIMENTS) spreader)): | $(DEPS_STAMP)
+-include mk/lammps.mk

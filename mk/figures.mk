@@ -6,6 +6,7 @@
 #   make fig08            one figure, and only the runs it needs
 #   make -j2 figures      runs in parallel
 #   make RUNNER="srun -n1 -c1" -j64 figures    every engine call prefixed by RUNNER
+#   make figures ENGINE=lammps   the same through LAMMPS, into figures/out/lammps/ (mk/lammps.mk)
 #   make readme-images    docs/img/fig05.png, fig08.png, fig12.png (700 px wide, committed), and
 #                         docs/img/spreader.png if figures/out/spreader.png exists (make spreader)
 #
@@ -15,6 +16,10 @@
 
 PY ?= /usr/bin/python3
 RUNNER ?=
+ENGINE ?= vanedem
+ifeq ($(filter vanedem lammps,$(ENGINE)),)
+$(error ENGINE=$(ENGINE): the runs are made by vanedem (the default) or lammps)
+endif
 
 FIGURE_NAMES := fig01 fig02 fig03 fig04 fig05 fig06 fig07 fig08 fig09 fig10 fig11 fig12
 RUN_EXPERIMENTS := fig02 fig03 fig06 fig08 fig10 fig12
@@ -39,16 +44,20 @@ GOAL_RUNS = $(sort $(foreach g,$(or $(MAKECMDGOALS),figures),$($(g)_RUNS)))
 
 .PHONY: figures runs report $(FIGURE_NAMES) clean-figures
 
+ifeq ($(ENGINE),lammps)
+figures: lammps-figures
+else
 figures: $(FIGURE_NAMES:%=$(FIGURE_OUT)/%.png) $(FIGURE_OUT)/REPORT.md
+endif
 runs: $(ALL_RUNS)
 report: $(FIGURE_OUT)/REPORT.md
 
 # One figure: its script, the shared modules and its runs -> figures/out/figNN.png and .pdf.
 define FIGURE_RULE
-$(1): $(FIGURE_OUT)/$(1).png
+$(1): $(if $(filter lammps,$(ENGINE)),lammps-$(1),$(FIGURE_OUT)/$(1).png)
 $(FIGURE_OUT)/$(1).png $(FIGURE_OUT)/$(1).pdf &: figures/$(1).py $(FIGURE_LIBS) $$($(1)_RUNS)
 	@mkdir -p $(FIGURE_OUT)
-	$(PY) figures/$(1).py
+	$$(PY) figures/$(1).py
 endef
 $(foreach f,$(FIGURE_NAMES),$(eval $(call FIGURE_RULE,$(f))))
 
