@@ -2,7 +2,8 @@
 points at exists in the HDF5 with the declared shape and element type, every inline array holds
 as many values as it declares, the time steps are the snapshots', and the derived values (layers,
 vane and disc geometry) follow from the run's parameters. When ParaView's pvbatch is installed,
-ParaView itself opens the file."""
+ParaView itself opens the file, and tools/paraview_shot.py (the script behind the pictures of the
+README and docs/paraview.md) renders a snapshot of it (under Xvfb when there is no display)."""
 import math
 import os
 import shutil
@@ -254,3 +255,53 @@ def test_paraview_opens_it(run, tmp_path):
     assert lines["points"] == [str(len(last)), str(len(last))]
     assert lines["arrays"] == sorted(ATTRIBUTES)
     np.testing.assert_allclose([float(v) for v in lines["point"]], last[7], rtol=1e-12)
+
+
+XVFB = shutil.which("Xvfb")
+
+
+@pytest.fixture
+def display():
+    """A display for ParaView's renderer: $DISPLAY, or an Xvfb server of the test's own, started with
+    -displayfd so that it is ready before ParaView connects (xvfb-run -a races with a busy machine:
+    'bad X server connection', one run in six here)."""
+    if os.environ.get("DISPLAY"):
+        yield os.environ["DISPLAY"]
+        return
+    if XVFB is None:
+        pytest.skip("no display, and Xvfb (Debian's xvfb) is not installed")
+    read, write = os.pipe()
+    server = subprocess.Popen([XVFB, "-displayfd", str(write), "-screen", "0", "1280x1024x24", "-nolisten", "tcp"],
+                              pass_fds=(write,), stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
+    os.close(write)
+    with os.fdopen(read) as f:
+        number = f.readline().strip()
+    try:
+        assert number, "Xvfb did not start"
+        yield f":{number}"
+    finally:
+        server.terminate()
+        server.wait(timeout=30)
+
+
+@pytest.mark.skipif(PVBATCH is None, reason="ParaView's pvbatch is not installed")
+def test_paraview_renders_a_snapshot(run, tmp_path, display):
+    """tools/paraview_shot.py draws the last snapshot from above, beads coloured by layer: a picture
+    of the requested size in which the beads (the colour map's hues over the grey background)
+    cover part of the view, in several colours."""
+    from PIL import Image
+    shot = tmp_path / "shot.png"
+    cmd = [PVBATCH, str(REPO / "tools" / "paraview_shot.py"), str(run.with_suffix(".xmf").resolve()),
+           "-o", str(shot), "--size", "600x300", "--color", "layer"]
+    r = subprocess.run(cmd, capture_output=True, text=True, timeout=300, env=dict(os.environ, DISPLAY=display))
+    assert r.returncode == 0, r.stderr
+    assert "wrote" in r.stdout and "snapshot 3" in r.stdout   # the last of the 4 snapshots
+    image = np.asarray(Image.open(shot).convert("RGB")).astype(int)
+    assert image.shape == (300, 600, 3)
+    background = image[0, 0]
+    coloured = np.abs(image - background).sum(axis=2) > 60       # not the background
+    saturated = (image.max(axis=2) - image.min(axis=2)) > 60     # a hue of the colour map, not grey
+    beads = coloured & saturated
+    assert 0.005 < beads.mean() < 0.9
+    # several layers: more than a handful of distinct hues among the beads' pixels
+    assert len({tuple(c // 16) for c in image[beads]}) > 5
