@@ -5,6 +5,9 @@
   bench/run_bench.py --scaling [--reps 3] [--scaling-duration 0.02] [--counts 1500,15000,150000]
                      [--threads 1,2]
   bench/run_bench.py --tune [--duration 0.05]      (the settings of LIGGGHTS and LAMMPS)
+  bench/run_bench.py --lammps-scaling [--reps 3] [--lammps-counts 150000] [--lammps-steps 2000]
+                     (vanedem on 1 and 2 threads against LAMMPS on 1 and 2 MPI ranks, through
+                     `vanedem export lammps`: bench/lammps_scaling.py)
 
 Comparison mode: for repetition k = 1..reps, one packing of 1500 beads (bench/gen_packing.py,
 seed k) is run by each code in turn, the order rotating from one repetition to the next, on one
@@ -463,6 +466,10 @@ def main():
     ap.add_argument("--tune", action="store_true",
                     help="time LIGGGHTS and LAMMPS over their neighbour skin (and LIGGGHTS' mesh)")
     ap.add_argument("--counts", default="1500,15000,150000")
+    ap.add_argument("--lammps-scaling", action="store_true",
+                    help="vanedem 1 and 2 threads against LAMMPS 1 and 2 MPI ranks (bench/lammps_scaling.py)")
+    ap.add_argument("--lammps-counts", default="150000", help="--lammps-scaling: bead counts")
+    ap.add_argument("--lammps-steps", type=int, default=2000, help="--lammps-scaling: steps of each run")
     ap.add_argument("--vanedem", default=os.path.join(REPO, "build", "bin", "vanedem"))
     ap.add_argument("--workdir", default="/tmp/vanedem-bench")
     ap.add_argument("--cpu", type=int, default=None, help="pin every run to this core (taskset)")
@@ -472,13 +479,13 @@ def main():
                          "limitForce; LAMMPS' gran/hooke/history has no such option)")
     a = ap.parse_args()
     if a.reps is None:
-        a.reps = 3 if a.scaling else 5
-    for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling else []) + \
-               (["lmp"] if "lammps" in a.codes and not a.scaling else []):
+        a.reps = 3 if a.scaling or a.lammps_scaling else 5
+    for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling and not a.lammps_scaling else []) + \
+               (["lmp"] if "lammps" in a.codes and not a.scaling and not a.lammps_scaling else []):
         if shutil.which(exe) is None:
             sys.exit(f"run_bench: {exe} not found (apt-get install -y liggghts lammps)")
     a.workdir = os.path.abspath(a.workdir)
-    if ("vanedem" in a.codes or a.scaling) and not a.tune:
+    if ("vanedem" in a.codes or a.scaling or a.lammps_scaling) and not a.tune:
         if not os.access(a.vanedem, os.X_OK):
             sys.exit(f"run_bench: {a.vanedem} not found; build the engine first")
         # a copy, so that a rebuild during the bench cannot change the binary under it
@@ -488,6 +495,10 @@ def main():
         a.vanedem = copy
     if a.tune:
         return tune(a)
+    if a.lammps_scaling:
+        sys.path.insert(0, HERE)
+        import lammps_scaling
+        return lammps_scaling.main(a)
     return scaling(a) if a.scaling else comparison(a)
 
 
