@@ -14,6 +14,7 @@ set(VANEDEM_TESTS
   test_input_errors
   test_fuzz_regressions
   test_spreader
+  test_lammps_files
 )
 foreach(t ${VANEDEM_TESTS})
   add_executable(${t} ${t}.cpp)
