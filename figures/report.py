@@ -5,8 +5,11 @@ from __future__ import annotations
 import datetime
 import math
 
+import numpy as np
+
 import claims
 import readings
+import time_step
 import vanedem_data as vd
 
 FIGURES = [
@@ -68,12 +71,39 @@ KEY_NUMBERS = {
                      f"{n['largest spread between bins']:.2f}"),
     "C7": lambda n: (f"saturated (Ef + Er)/W = {fmt(list(n['saturated (Ef + Er)/W per Ω'].values()))} "
                      f"over Ω; blocked Ef grows ×{min(n['blocked Ef(largest μ)/Ef(0.4) per Ω'].values()):.2f}"),
-    "C8": lambda n: f"late I (median over layers) = {n['late I, median over layers']:.3f}",
-    "C9": lambda n: "ratio " + ", ".join(
-        f"{v[0]:.1f} at {rpm:g} rpm"
-        for rpm, v in n["median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per rpm"].items()),
+    "C8": lambda n: (
+        "late I (median over layers) "
+        + fmt_range(*n["late I (median over layers), range over the choices (signed I, |I|)"])
+        + f" over {n['choices']} choices of the method; decreasing in every layer at "
+        f"{len(n['choices where I decreases in every layer'])} of them"),
+    "C9": lambda n: (
+        "ratio " + ", ".join(f"{fmt_range(v, digits=2)} at {rpm:g} rpm"
+                             for rpm, v in n["ratio per rpm, range over the choices"].items())
+        + f" over {n['choices']} choices of the method; > 5 above 600 rpm at "
+        f"{len(n['choices where the ratio > 5 at every Ω > 600 rpm'])} of them"),
     "C10": lambda n: (f"first layer {n['first layer: beads, mean Rθ̇ (m/s)'][1]:+.2f} m/s, "
                       f"changing layer {n['changing layer: beads, mean Rθ̇ before arrival (m/s)'][1]:+.2f} m/s"),
+}
+
+
+def fmt_range(*pairs, digits: int = 3) -> str:
+    """'lo–hi' over the (lo, hi) pairs given."""
+    lo, hi = min(p[0] for p in pairs), max(p[1] for p in pairs)
+    return f"{lo:.{digits}f}–{hi:.{digits}f}"
+
+
+# What the model gives beside a claim at every choice of the method, checked on the claim's runs
+COMPANIONS = {"C8": claims.check_wall_inertial_number, "C9": claims.check_ratio_flat_in_omega}
+
+# (what was measured, the statement in a few words)
+COMPANION_KEY_NUMBERS = {
+    "wall I": lambda n: (
+        "I at y = R "
+        + fmt_range(n["I at y = R, first and last thirds, range over the choices"]), "≈ 0.05"),
+    "ratio-Ω": lambda n: (
+        "ratio at {1:g} / at {0:g} rpm ".format(*n["rotation rates compared (rpm)"])
+        + fmt_range(n["ratio at the larger Ω / at the smaller, range over the choices"],
+                    digits=2), "does not grow with Ω"),
 }
 
 
@@ -115,13 +145,74 @@ def net_section(net, missing: str) -> list[str]:
     return lines + [""]
 
 
+def time_step_section(study) -> list[str]:
+    """The convergence study: each statistic's error at the default dt (figures/time_step.py)."""
+    n = study[0].values.shape[1]
+    default = time_step.DEFAULT_DT_FRACTION
+    runs = sum(c.values.size for c in study if c.statistic == time_step.STATISTICS[0].name)
+    lines = ["## The time step: how far the default dt is from dt → 0", "",
+             "![convergence](convergence.png)", "", readings.CAPTIONS["convergence"], "",
+             f"Runs: {runs} of `experiments/convergence.toml` ({n} packings per point, dt from "
+             f"{time_step.dt_label(study[0].dt_fractions[0])} to "
+             f"{time_step.dt_label(study[0].dt_fractions[-1])}). Every packing's values at all the "
+             "steps are fitted at once with its own dt → 0 limit and a common C dt² (the "
+             "scheme's order); the error at tc/50 is C (tc/50)², with twice its standard error "
+             "from the fit's residuals (the flow's run-to-run noise). A first-order term B dt, "
+             "fitted beside C dt², is given at tc/50 the same way: a scheme of first order would "
+             "show there. Steps resolved: where the mean error over the packings stands above "
+             "twice its standard error.", "",
+             "| statistic | case | at tc/50, mean | dt → 0 | error at tc/50 | first-order term at tc/50 | steps resolved |",
+             "|---|---|---|---|---|---|---|"]
+    ledger = []
+    for c in study:
+        value = float(np.nanmean(c.values[c.at(default)]))
+        if c.limit == 0.0:   # the ledger residual: an error itself
+            ledger.append(c)
+            continue
+        error, se = c.error_at(default)
+        b, b_se = c.first_order_at(default)
+        name = c.statistic.replace("|", "\\|")
+        lines.append(f"| {name} | {c.case} | {value:.4f} | {c.limit:.4f} | "
+                     f"{100 * error:+.3f} % ± {200 * se:.3f} % | {100 * b:+.2f} % ± {200 * b_se:.2f} % | "
+                     f"{int(c.resolved.sum())} of {len(c.dt_fractions)} |")
+    within = [abs(c.error_at(default)[0]) + 2 * c.error_at(default)[1] for c in study if c.limit != 0.0]
+    lines += ["", (f"Every probe statistic lies within {100 * max(within):.2f} % of its dt → 0 limit "
+                   "at tc/50, twice the standard error included (SPEC asks for 1 %)."
+                   if max(within) < 0.01 else
+                   f"Not every probe statistic lies within 1 % of its dt → 0 limit at tc/50: the "
+                   f"largest error, twice its standard error included, is {100 * max(within):.2f} %."),
+              "", "The energy ledger's largest residual over a run, relative to the vane's work "
+              "(mean of the packings), and its order (least-squares slope of log residual against "
+              "log dt over all the steps):", "",
+              "| case | at tc/50 | at " + time_step.dt_label(study[0].dt_fractions[-1]) + " | order |",
+              "|---|---|---|---|"]
+    for c in ledger:
+        lines.append(f"| {c.case} | {c.errors[c.at(default)]:.2e} | {c.errors[-1]:.2e} | {c.order:.2f} |")
+    return lines + [""]
+
+
+def companion_section(companion) -> list[str]:
+    """Lines of what holds at every choice of the method, under C8 or C9 (not part of the
+    claim's verdict)."""
+    lines = [f"#### What holds at every choice of the method: {companion.text}", "",
+             "Not a claim of the paper and not part of the verdict above: what the model gives "
+             "whatever the choice (tolerances in `figures/claims.py`; tested in "
+             f"`tests/python/test_claims.py`): {verdict_word(companion)}.", ""]
+    lines += [f"- {'✔' if ok else '✘'} {part}" for part, ok in companion.parts.items()]
+    lines += ["", "Measured:", ""]
+    lines += [f"- {name}: {fmt(value)}" for name, value in companion.numbers.items()]
+    return lines + [""]
+
+
 def main():
-    verdicts = {}
+    verdicts, companions = {}, {}
     for claim, (figure, check) in CHECKS.items():
         runs = vd.figure_runs(figure)
         if claim == "C3":   # fig. 5's claim, judged over all packings of the fig. 8 sweep
             runs = [rd for rd in runs if rd[0].value("run.rotations") is True]
         verdicts[claim] = check(runs)
+        if claim in COMPANIONS:
+            companions[claim] = COMPANIONS[claim](runs)
     net, missing = None, ""
     try:
         net = claims.check_net_saturation(vd.figure_runs("fig08"))
@@ -151,9 +242,15 @@ def main():
         measured = KEY_NUMBERS[claim](v.numbers)
         if net is not None and claim in ("C1", "C4"):
             measured += net_key_numbers(net, v)
+        if claim in companions:
+            c = companions[claim]
+            numbers, statement = COMPANION_KEY_NUMBERS[c.claim](c.numbers)
+            measured += (f"; {numbers} at every choice ({statement}: "
+                         f"{'holds' if c.holds else 'does not hold'})")
         cells = [claim, v.text, verdict_word(v), measured]
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
+    lines += time_step_section(time_step.study())
     for figure, title, figure_claims in FIGURES:
         lines += [f"## {figure}: {title}", "", f"![{figure}]({figure}.png)", ""]
         lines += [readings.CAPTIONS[figure], ""]
@@ -172,6 +269,8 @@ def main():
             lines.append("")
             if claim == "C1":
                 lines += net_section(net, missing)
+            if claim in companions:
+                lines += companion_section(companions[claim])
             text = readings.reading(claim, v, net)
             if text:
                 lines += [f"Reading: {text}", ""]

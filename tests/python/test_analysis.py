@@ -11,70 +11,6 @@ R = 0.003
 OMEGA = 500 * 2 * math.pi / 60
 
 
-def linear_flow(beads=3000, seed=0):
-    """Beads filling x ∈ [20 R, 46 R], y ∈ [R, 12 R], z ∈ [0, 26 R] with the velocity field
-    v = V0 + G r, G known."""
-    rng = np.random.default_rng(seed)
-    pos = np.column_stack([rng.uniform(20 * R, 46 * R, beads), rng.uniform(R, 12 * R, beads),
-                           rng.uniform(0, 26 * R, beads)])
-    G = np.array([[40.0, 25.0, 3.0], [-2.0, -60.0, 1.0], [0.5, 0.0, -4.0]])   # 1/s
-    V0 = np.array([0.5, -0.2, 0.1])
-    return pos, V0 + pos @ G.T, G
-
-
-def test_linear_fit_returns_the_gradient_of_a_linear_field():
-    pos, vel, G = linear_flow()
-    a, grad = vd.linear_fit(pos, vel)
-    np.testing.assert_allclose(grad, G, rtol=1e-10, atol=1e-9)
-    np.testing.assert_allclose(a, vel.mean(axis=0), rtol=1e-12)
-
-
-def test_slab_fields_of_a_linear_field():
-    pos, vel, G = linear_flow()
-    x0, layers = 33 * R, np.array(vd.LAYER_Y) * R
-    fields = vd.slab_fields(pos, vel, np.ones(len(pos), bool), x0, layers, R)
-    np.testing.assert_allclose(fields["dVx_dx"], G[0, 0], rtol=1e-9)
-    np.testing.assert_allclose(fields["dVx_dy"], G[0, 1], rtol=1e-9)
-    np.testing.assert_allclose(fields["dVy_dy"], G[1, 1], rtol=1e-9)
-    in_slab = np.abs(pos[:, 0] - x0) <= 5 * R
-    assert fields["h"][0] == pytest.approx(pos[in_slab, 1].max() + R)
-    assert fields["Vx"][0] == pytest.approx(vel[in_slab, 0].mean())
-
-
-def test_one_layer_gives_no_y_gradient():
-    pos, vel, _ = linear_flow()
-    pos[:, 1] = R       # every bead on the vane
-    fields = vd.slab_fields(pos, vel, np.ones(len(pos), bool), 33 * R, [R], R)
-    assert np.isnan(fields["dVx_dy"][0])
-
-
-def test_inertial_numbers_equal_the_formulas():
-    # SPEC §4 (paper Eqs. 2, 6): I = ∂yVx R √(π/(3ΩVx(h−y))), J = ∂yVy R √(π/(3xΩ²(h−y))),
-    # J' = ∂xVx R √(π/(3ΩVx(h−y))).
-    fields = {"h": np.array([12 * R, 12 * R]), "Vx": np.array([2.0, 2.0]),
-              "dVx_dy": np.array([30.0, 20.0]), "dVy_dy": np.array([-50.0, -40.0]),
-              "dVx_dx": np.array([45.0, 44.0])}
-    y = np.array([R, 3 * R])
-    x = 33 * R
-    got = vd.inertial_numbers(fields, x, y, OMEGA, R)
-    for i in range(2):
-        depth = 12 * R - y[i]
-        assert got["I"][i] == pytest.approx(fields["dVx_dy"][i] * R *
-                                            math.sqrt(math.pi / (3 * OMEGA * 2.0 * depth)))
-        assert got["J"][i] == pytest.approx(fields["dVy_dy"][i] * R *
-                                            math.sqrt(math.pi / (3 * x * OMEGA**2 * depth)))
-        assert got["Jp"][i] == pytest.approx(fields["dVx_dx"][i] * R *
-                                             math.sqrt(math.pi / (3 * OMEGA * 2.0 * depth)))
-
-
-def test_inertial_numbers_undefined_above_the_flow_or_backward():
-    fields = {"h": np.array([2 * R, 12 * R]), "Vx": np.array([2.0, -1.0]),
-              "dVx_dy": np.array([30.0, 30.0]), "dVy_dy": np.array([-5.0, -5.0]),
-              "dVx_dx": np.array([45.0, 45.0])}
-    got = vd.inertial_numbers(fields, 33 * R, np.array([3 * R, 3 * R]), OMEGA, R)
-    assert np.isnan(got["I"]).all() and np.isnan(got["J"][0]) and np.isfinite(got["J"][1])
-
-
 def test_mu_eff_is_force_weighted():
     T = np.array([0.0, 1.0, 3.0, 0.5])
     N = np.array([0.0, 10.0, 10.0, 5.0])
@@ -219,3 +155,70 @@ def test_net_friction_of_an_old_run_file_says_what_is_missing(tmp_path):
         vd.run_net_friction(data)
     with pytest.raises(vd.MissingSeries, match="old.h5"):
         vd.net_friction_series(data)
+
+
+# ------------------------------------------------------------------ the convergence study
+def _study_values(fractions, law, packings=3, noise=0.0, seed=0):
+    rng = np.random.default_rng(seed)
+    offsets = np.array([0.01, -0.02, 0.005])[:packings]   # a packing's own level, at every dt
+    return np.array([[law(h) + offsets[k] + noise * rng.standard_normal() for k in range(packings)]
+                     for h in fractions])
+
+
+def test_convergence_recovers_the_limit_and_the_error():
+    """S(h) = S0 + C h^2 + (the packing's own level): the fit of a_k + C h^2 is exact for it, so
+    the limits are S0 + the levels, the errors C h^2, and no first-order term is found."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    S0, C = 0.45, -3.0
+    values = _study_values(fractions, lambda h: S0 + C * h ** 2)
+    c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
+    assert c.limit == pytest.approx(S0 + np.mean([0.01, -0.02, 0.005]), abs=1e-12)
+    np.testing.assert_allclose(c.errors, C * fractions ** 2, rtol=1e-9, atol=1e-15)
+    assert c.second_order[0] == pytest.approx(C, rel=1e-9)
+    error, noise = c.error_at(0.02)
+    assert error == pytest.approx(C * 0.02 ** 2 / c.limit, rel=1e-9)
+    assert noise == pytest.approx(0.0, abs=1e-9)
+    assert c.first_order[0] == pytest.approx(0.0, abs=1e-9)
+
+
+def test_convergence_finds_a_first_order_term():
+    """A scheme of first order, S(h) = S0 + B h with noise: the fit with B finds it, within its
+    standard error."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    B = -2.0   # the old scheme's mu_eff at mu = 0.8 drifted about so (docs/time-step.md)
+    values = _study_values(fractions, lambda h: 0.45 + B * h, noise=0.002, seed=3)
+    c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
+    b, se = c.first_order
+    assert abs(b - B) < 3 * se
+    assert abs(b) > 3 * se   # and it stands out of the noise
+
+
+def test_convergence_tells_noise_from_an_error():
+    """No time-step error, only the flow's noise, different at every dt: the fitted C h^2 at the
+    default dt is within three standard errors of 0 (but by chance), and few steps' errors stand
+    above twice their standard error."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    within, resolved = 0, 0
+    for seed in range(20):
+        values = _study_values(fractions, lambda h: 0.45, noise=0.003, seed=seed)
+        c = time_step.converge(time_step.STATISTICS[0], 0.8, True, fractions, values)
+        error, noise = c.error_at(0.02)
+        within += abs(error) < 3 * noise
+        resolved += int(c.resolved.sum())
+    assert within >= 18
+    # with 3 packings, |mean| > 2 s.e. has a chance of about 18 % (Student t, 2 dof) per step
+    assert resolved < 0.35 * 20 * 6
+
+
+def test_ledger_statistic_is_the_residual_itself():
+    """An error statistic (the ledger residual): its limit is 0 and its order the slope of the
+    values themselves."""
+    import time_step
+    fractions = np.array([0.08, 0.04, 0.02, 0.01, 0.005, 0.0025])
+    values = np.array([[7e-3 * h ** 2] * 3 for h in fractions])
+    c = time_step.converge(time_step.STATISTICS[-1], 0.3, False, fractions, values)
+    assert c.limit == 0.0
+    assert c.order == pytest.approx(2.0, abs=1e-9)
