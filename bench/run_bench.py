@@ -8,6 +8,9 @@
   bench/run_bench.py --friction-table [--packings 3] [--duration 0.08]
                      [--cases 0.3:free,0.5:free,0.8:free,0.3:blocked,0.8:blocked]
   bench/run_bench.py --single-bead [--duration 0.02] [--cases ...]
+  bench/run_bench.py --lammps-scaling [--reps 3] [--lammps-counts 150000] [--lammps-steps 2000]
+                     (vanedem on 1 and 2 threads against LAMMPS on 1 and 2 MPI ranks, through
+                     `vanedem export lammps`: bench/lammps_scaling.py)
 
 Comparison mode: for repetition k = 1..reps, one packing of 1500 beads (bench/gen_packing.py,
 seed k) is run by each code in turn, the order rotating from one repetition to the next, on one
@@ -818,6 +821,10 @@ def main():
                          "a check of the probe and of the blocked rotations")
     ap.add_argument("--cases", default="0.3:free,0.5:free,0.8:free,0.3:blocked,0.8:blocked",
                     help="--friction-table: MU:free or MU:blocked, comma-separated")
+    ap.add_argument("--lammps-scaling", action="store_true",
+                    help="vanedem 1 and 2 threads against LAMMPS 1 and 2 MPI ranks (bench/lammps_scaling.py)")
+    ap.add_argument("--lammps-counts", default="150000", help="--lammps-scaling: bead counts")
+    ap.add_argument("--lammps-steps", type=int, default=2000, help="--lammps-scaling: steps of each run")
     ap.add_argument("--vanedem", default=os.path.join(REPO, "build", "bin", "vanedem"))
     ap.add_argument("--workdir", default="/tmp/vanedem-bench")
     ap.add_argument("--cpu", type=int, default=None, help="pin every run to this core (taskset)")
@@ -830,7 +837,7 @@ def main():
         with open(a.from_record) as f:
             return friction_report(json.load(f))
     if a.reps is None:
-        a.reps = 3 if a.scaling else 5
+        a.reps = 3 if a.scaling or a.lammps_scaling else 5
     if a.duration is None:
         a.duration = 0.08 if a.friction_table else 0.02 if a.single_bead else 0.05
     a.keep_series = False
@@ -838,12 +845,12 @@ def main():
         a.codes = "vanedem,liggghts,lammps"
         if a.packings < 2:
             sys.exit("run_bench: --friction-table needs --packings 2 or more (the noise)")
-    for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling else []) + \
-               (["lmp"] if "lammps" in a.codes and not a.scaling else []):
+    for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling and not a.lammps_scaling else []) + \
+               (["lmp"] if "lammps" in a.codes and not a.scaling and not a.lammps_scaling else []):
         if shutil.which(exe) is None:
             sys.exit(f"run_bench: {exe} not found (apt-get install -y liggghts lammps)")
     a.workdir = os.path.abspath(a.workdir)
-    if ("vanedem" in a.codes or a.scaling) and not a.tune:
+    if ("vanedem" in a.codes or a.scaling or a.lammps_scaling) and not a.tune:
         if not os.access(a.vanedem, os.X_OK):
             sys.exit(f"run_bench: {a.vanedem} not found; build the engine first")
         # a copy, so that a rebuild during the bench cannot change the binary under it
@@ -857,6 +864,10 @@ def main():
         return friction_table(a)
     if a.single_bead:
         return single_bead(a)
+    if a.lammps_scaling:
+        sys.path.insert(0, HERE)
+        import lammps_scaling
+        return lammps_scaling.main(a)
     return scaling(a) if a.scaling else comparison(a)
 
 
