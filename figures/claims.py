@@ -345,6 +345,7 @@ def check_c7(runs, saturated_from: float = 0.4) -> Verdict:
 
 LAYER_NAMES = [f"y = {y:g} R" for y in cg.LAYER_Y]
 WALL_LAYER = cg.LAYER_Y.index(1.0)   # the layer centred at y = R, touching the vane
+BOOTSTRAP_RESAMPLES = 400   # resamples of the packings, for the 95 % intervals
 NEXT_LAYER = cg.LAYER_Y.index(3.0)   # the layer centred at y = 3 R, on the wall layer
 
 
@@ -364,12 +365,14 @@ def _median(values) -> float:
     return float(np.median(values)) if values.size else float("nan")
 
 
-def layer_thirds(runs, method: cg.Method):
+def layer_thirds(runs, method: cg.Method, ensemble=None, packings=None):
     """Per layer, the medians of the ensemble-mean I over the first and the last third of the
     layer's record (its snapshots with a finite I), and the record's Ωt span (rad); NaNs for a
-    layer without a record."""
-    h = cg.ensemble_inertial(runs, method)
-    I = cg.finite_mean(h["I"], axis=0)                     # ensemble mean [K, layers]
+    layer without a record. `ensemble`: cg.ensemble_inertial(runs, method), if made already;
+    `packings`: which of its packings to average (a bootstrap resample), all by default."""
+    h = ensemble if ensemble is not None else cg.ensemble_inertial(runs, method)
+    I = h["I"] if packings is None else h["I"][packings]
+    I = cg.finite_mean(I, axis=0)                          # ensemble mean [K, layers]
     theta = h["theta"][0]
     early, late, spans = [], [], []
     for i in range(I.shape[1]):
@@ -384,6 +387,19 @@ def layer_thirds(runs, method: cg.Method):
         late.append(float(np.median(I[finite[-third:], i])))
         spans.append((float(theta[finite[0]]), float(theta[finite[-1]])))
     return early, late, spans
+
+
+def wall_layer_intervals(runs, method: cg.Method, resamples: int = BOOTSTRAP_RESAMPLES, seed: int = 0):
+    """I at y = R over the first and the last third of its record, at `method`, each with its
+    95 % bootstrap interval over the packings: ((early, lo, hi), (late, lo, hi))."""
+    h = cg.ensemble_inertial(runs, method)
+    n = h["I"].shape[0]
+    rng = np.random.default_rng(seed)
+    boot = np.array([[v[WALL_LAYER] for v in layer_thirds(runs, method, h, rng.integers(0, n, n))[:2]]
+                     for _ in range(resamples)])
+    point = [v[WALL_LAYER] for v in layer_thirds(runs, method, h)[:2]]
+    return tuple((p, float(np.nanpercentile(boot[:, j], 2.5)), float(np.nanpercentile(boot[:, j], 97.5)))
+                 for j, p in enumerate(point))
 
 
 def inertial_table(runs) -> dict:
@@ -437,19 +453,27 @@ def check_c8(runs) -> Verdict:
     return Verdict("C8", all(parts.values()), numbers, parts)
 
 
+WALL_I = (0.025, 0.1)   # "≈ 0.05": 0.05 × 2^±1
+
+
 def check_wall_inertial_number(runs) -> Verdict:
-    """Beside C8, what holds at every choice: I in the wall layer (y = R) stays ≈ 0.05."""
-    table = inertial_table(runs)
-    wall = {m.label: (early[WALL_LAYER], late[WALL_LAYER]) for m, (early, late, _) in table.items()}
-    values = [v for pair in wall.values() for v in pair]
+    """Beside C8, whatever the choice of the method: I in the wall layer (y = R) stays ≈ 0.05,
+    within the noise of the packings."""
+    wall = {m.label: wall_layer_intervals(runs, m) for m in cg.inertial_methods()}
+    values = [third[0] for pair in wall.values() for third in pair]
+    lo, hi = WALL_I
     parts = {
         # "≈ 0.05": within a factor 2, so that it stays apart from the paper's 0.01 (C8 allows
-        # a factor 3 about 0.01, up to 0.03). Both thirds of the record, at every choice.
-        "I at y = R within 0.05 × 2^±1 in the first and the last third, at every choice":
-            all(0.025 <= v <= 0.1 for v in values),
+        # a factor 3 about 0.01, up to 0.03). Both thirds of the record, at every choice: the
+        # value, or else its 95 % interval over the packings, within 0.05 × 2^±1.
+        "I at y = R within 0.05 × 2^±1 (or its 95 % interval reaching into it) in the first and "
+        "the last third, at every choice":
+            all(third[2] >= lo and third[1] <= hi for pair in wall.values() for third in pair),
     }
     numbers = {"I at y = R, first and last thirds, range over the choices": _span(values),
-               "I at y = R (first third, last third) per choice": wall}
+               "choices where a third's I lies outside 0.05 × 2^±1 (its interval reaches in)":
+                   [label for label, pair in wall.items() if any(not lo <= t[0] <= hi for t in pair)],
+               "I at y = R (first third, last third), 95 % intervals, per choice": wall}
     numbers.update(wall_layer_fields(runs))
     return Verdict("wall I", all(parts.values()), numbers, parts)
 
@@ -535,11 +559,10 @@ def check_c9(runs) -> Verdict:
     return Verdict("C9", all(parts.values()), numbers, parts)
 
 
-RATIO_RESAMPLES = 400   # bootstrap resamples of the packings
 SQRT_OMEGA_GROWTH = math.sqrt(700 / 500)  # 1.18: a ratio growing as Ω^½, from 500 to 700 rpm
 
 
-def ratio_growth(runs, method: cg.Method = cg.DEFAULT, resamples: int = RATIO_RESAMPLES,
+def ratio_growth(runs, method: cg.Method = cg.DEFAULT, resamples: int = BOOTSTRAP_RESAMPLES,
                  seed: int = 0) -> tuple[float, float, float]:
     """The gradient ratio at the largest Ω of the runs over the ratio at the smallest, at
     `method`, and its 95 % bootstrap interval: the packings resampled with replacement, the

@@ -141,9 +141,10 @@ def test_a_ratio_that_grows_with_omega_at_some_choices_is_caught(tmp_path):
                                      700: synthetic.WallSlipField(slip=0.0)})
     v = claims.check_ratio_flat_in_omega(runs)
     assert not v.holds
-    growth = v.numbers["ratio at the larger Ω / at the smaller, per choice"]
+    growth = v.numbers["ratio at the larger Ω / at the smaller, 95 % interval, per choice"]
     for method in cg.ratio_methods():
+        ratio, lowest, _ = growth[method.label]
         if method.window == 1.5:
-            assert growth[method.label] == pytest.approx(1, rel=1e-9), method.label
+            assert ratio == pytest.approx(1, rel=1e-9), method.label
         else:
-            assert growth[method.label] > claims.RATIO_GROWTH_LIMIT, method.label
+            assert lowest > 1.0, method.label   # grows beyond the (here nil) noise
