@@ -89,19 +89,26 @@ inline ContactForce contact_force(const ContactParams& p, const ContactState& c)
   // trapezoidal rule, as Velocity Verlet applies it): Kt (s_old + s_new)/2 . (trial - s_new).
   // It is zero while the contact sticks (trial = s_new), mu N times the sliding displacement
   // while it slides steadily, and the spring's whole energy when it is let go.
-  out.friction_loss = 0.5 * p.kt * (c.spring + out.spring).dot(trial - out.spring);
+  // (With s_new = scale trial: Kt (1 - scale) (s_old . trial + scale |trial|^2) / 2.)
+  out.friction_loss = 0.5 * p.kt * (1.0 - scale) * (c.spring.dot(trial) + scale * trial_len * trial_len);
   out.tangential = out.sliding ? limit : p.kt * trial_len;  // |T| = Kt |spring|
   out.force = normal * n - p.kt * out.spring;
-  out.elastic_energy = 0.5 * p.kn * c.overlap * c.overlap + 0.5 * p.kt * out.spring.squaredNorm();
+  out.elastic_energy = 0.5 * p.kn * c.overlap * c.overlap + 0.5 * p.kt * scale * scale * trial_len * trial_len;
   return out;
 }
 
 // The bead-bead rule for carrying a spring into a new contact plane: project it on the plane
-// normal to n and restore its length (SPEC §3).
+// normal to n and restore its length (SPEC §3). The length is restored by the factor
+// 1 / sqrt(1 - e), e = (s.n)^2 / |s|^2, the square of the sine of the angle the plane turned
+// through since the last evaluation: a few 1e-7 in a step, so that 1 + e/2 + 3e^2/8 gives it to
+// rounding (its error, 5e^3/16, is below 1e-17 for e < 1e-6); the square root only past that.
 inline Vec3 carry_spring_to_plane(const Vec3& spring, const Vec3& n) {
   const double len2 = spring.squaredNorm();
   if (len2 == 0.0) return spring;
-  Vec3 projected = spring - spring.dot(n) * n;
+  const double along = spring.dot(n);
+  const Vec3 projected = spring - along * n;
+  const double e = along * along / len2;
+  if (e < 1e-6) return projected * (1.0 + e * (0.5 + 0.375 * e));
   const double plen2 = projected.squaredNorm();
   if (plen2 == 0.0) return Vec3::Zero();
   return projected * std::sqrt(len2 / plen2);

@@ -201,7 +201,10 @@ void Simulation::compute_forces() {
 // x(t), the beads' velocities and spins those of the half step before, v(t - dt/2) (Velocity
 // Verlet's), and the predicted velocities vp ~ v(t). The dashpot sees the overlap rate from vp at
 // t; the spring the slip of the contact point at t - dt/2, with the line of centres of then,
-// n - (dt/2) dn/dt, dn/dt = (dv - (dv.n) n) / r (to second order, without a square root).
+// n_mid = n - h dn/dt (h = dt/2, dn/dt = (dv - (dv.n) n) / r, to second order without a square
+// root): the contact point's relative velocity u = dv - R (w_i + w_j) x n_mid, its part in the
+// plane normal to n_mid, carried into the plane normal to n; to second order in h that is
+// u - (u.n) n + h (u.n) dn/dt.
 void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, contact2 = 4.0 * R * R, dt = d_.dt, h = 0.5 * dt;
   const bool initial = steps_ == 0;  // the state given at t = 0: its contacts were always on
@@ -250,10 +253,8 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     }
     const Vec3 dv = v[i] - v[j], dvp = vp[i] - vp[j];
     const Vec3 turn = (dv - dv.dot(n) * n) * (1.0 / r);  // dn/dt
-    const Vec3 n_mid = n - h * turn;
-    const Vec3 u = dv - R * (w[i] + w[j]).cross(n_mid);
-    Vec3 slip_rate = u - u.dot(n_mid) * n_mid;
-    slip_rate -= slip_rate.dot(n) * n;
+    const Vec3 u = dv - R * (w[i] + w[j]).cross(n - h * turn);
+    const Vec3 slip_rate = u + u.dot(n) * (h * turn - n);
     double in_contact = dt;  // s, the part of the step in contact
     Vec3 spring = Vec3::Zero();
     if (touched[q]) {
@@ -271,6 +272,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     }
     state[s] = {overlap, n, -dvp.dot(n), slip_rate * in_contact, spring};
   }
+  // (the sums in locals: through `energy`, they would be stored and loaded again at every pair,
+  // as the compiler cannot tell them from what push_back may change)
+  double friction = 0.0, damping_power = 0.0, elastic = 0.0;
   for (int s = 0; s < count; ++s) {
     const int q = picked[s];
     const int i = pairs[q].i, j = pairs[q].j;
@@ -287,9 +291,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     } else {
       part.deferred.push_back({j, -c.force, tau});
     }
-    energy.friction += c.friction_loss;
-    energy.damping_power += c.damping_power;
-    energy.elastic += c.elastic_energy;
+    friction += c.friction_loss;
+    damping_power += c.damping_power;
+    elastic += c.elastic_energy;
     const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
     if (xc >= 0.0 && xc < p_.length) {
       const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), p_.radial_bins - 1);
@@ -317,6 +321,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     energy.damping += partial_step_correction(in_contact, normal_at_onset * rate_at_onset,
                                               now.damping_force * state[s].overlap_rate, h);
   }
+  energy.friction += friction;
+  energy.damping_power += damping_power;
+  energy.elastic += elastic;
   energy.damping_power_before += damping_power_before;
   part.max_overlap = max_overlap;
 }
@@ -365,9 +372,10 @@ void Simulation::release_pair(int q, ThreadPart& part) {
 // plane's turning frame, so that the spring turns with the plane (the paper's rotation matrix).
 // The kinematics as for the pairs: the dashpot on the predicted velocity at t, the slip at
 // t - dt/2, with the plane and the contact point of then (the plane's normal turned back by
-// Omega dt/2 about z, to second order). The walls turn about z: the wall's velocity at a point c
-// of the plane is Omega z x c, whose normal part, Omega (z x c).n = -Omega c.(z x n), is
-// -Omega x.(z x n) for every c on the normal through the bead's centre x.
+// Omega dt/2 about z, to second order; its slip carried into the plane of now as for the pairs,
+// dn/dt = Omega z x n). The walls turn about z: the wall's velocity at a point c of the plane is
+// Omega z x c, whose normal part, Omega (z x c).n = -Omega c.(z x n), is -Omega x.(z x n) for
+// every c on the normal through the bead's centre x.
 Simulation::WallGeometry Simulation::wall_geometry(int k, const WallPlane& plane, const WallContact& wc,
                                                    const Crossing& onset, ThreadPart& part, const char* what) {
   const double R = p_.radius, dt = d_.dt, h = 0.5 * dt, omega = vane_.omega;
@@ -389,8 +397,7 @@ Simulation::WallGeometry Simulation::wall_geometry(int k, const WallPlane& plane
   const Vec3 x_mid = x - h * v;
   const Vec3 contact_mid = x_mid - (x_mid.dot(n_mid) - plane.offset) * n_mid;
   const Vec3 u = v - R * beads_.spin[k].cross(n_mid) - Vec3(-omega * contact_mid.y(), omega * contact_mid.x(), 0.0);
-  Vec3 slip_rate = u - u.dot(n_mid) * n_mid;
-  slip_rate -= slip_rate.dot(n) * n;
+  const Vec3 slip_rate = u + u.dot(n) * ((h * omega) * plane.z_cross_normal - n);
   g.began_at = onset.fraction;
   g.natural_onset = onset.margin == 0;
   g.in_contact = steps_ == 0 ? 0.0 : g.began_at >= 0.0 ? (1.0 - g.began_at) * dt : dt;
@@ -424,8 +431,11 @@ void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const C
   wc.tangential = c.tangential;
   wc.damping_force = c.damping_force;
   wc.damping_power = c.damping_power;
-  wc.spring = plane.frame.to_local(c.spring);
-  wc.tangential_force = -law.kt * wc.spring;  // T = -Kt spring (contact_law.hpp)
+  // (from a local, not read back from wc: a packed load of the two scalars just stored would
+  // wait for them to reach the cache)
+  const Vec3 spring = plane.frame.to_local(c.spring);
+  wc.spring = spring;
+  wc.tangential_force = -law.kt * spring;  // T = -Kt spring (contact_law.hpp)
 }
 
 // The partial step of a wall contact that began in this step (partial_step.hpp): at the instant

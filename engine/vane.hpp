@@ -58,9 +58,9 @@ struct Vane {
   }
   // Has a bead at lab position x left the vanes for good: beyond the tips' radius, or below or
   // above the vanes' vertical extent?
-  bool beyond(const Vec3& x) const {
-    return x.x() * x.x() + x.y() * x.y() > length * length || x.z() < z_min * cos_pitch ||
-           x.z() > z_max * cos_pitch;
+  bool beyond(const Vec3& x) const {  // (| rather than ||: three compares, no branch)
+    return (x.x() * x.x() + x.y() * x.y() > length * length) | (x.z() < z_min * cos_pitch) |
+           (x.z() > z_max * cos_pitch);
   }
   // How far from beyond() the bead is (m^2 for the radius, m for the heights; all >= 0 until it
   // has left).

@@ -132,3 +132,15 @@ TEST(PartialStep, CorrectionIsTheTrapezoidOverThePartInContactMinusTheHalfKick) 
   // a contact that ended as the step began: the half kick taken back
   EXPECT_DOUBLE_EQ(partial_step_correction(0.0, 0.0, 3.0, h), -h * 3.0);
 }
+
+// The length restored by the series for small turns and by the square root beyond: to rounding
+// either way, on both sides of the switch (e = 1e-6).
+TEST(ContactLaw, SpringCarriedThroughSmallAndLargeTurnsKeepsLength) {
+  const Vec3 s(1e-6, 2e-6, 0);
+  for (double angle : {1e-5, 5e-4, 9.9e-4, 1.01e-3, 0.1, 1.0}) {  // rad; e ~ (angle |s_z-free|)^2
+    const Vec3 n = Vec3(std::sin(angle), 0.0, std::cos(angle));
+    const Vec3 c = carry_spring_to_plane(s, n);
+    EXPECT_NEAR(c.dot(n), 0.0, 1e-21) << angle;
+    EXPECT_NEAR(c.norm(), s.norm(), 1e-15 * s.norm()) << angle;  // a few roundings
+  }
+}
