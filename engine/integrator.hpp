@@ -20,17 +20,23 @@ static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed dou
 // __restrict lets them vectorise; begin is a multiple of 3). The first half step's loops also
 // leave the force and torque accumulators at their starting values for the next force
 // evaluation (the weight, and zero), in the same pass that reads them.
-inline void kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
-                                    double* __restrict f, const double (&weight)[3], double a, double dt,
-                                    long begin, long end) {
+// Returns the largest |v| of a component over the drift (m/s), for the neighbour list's bound on
+// how far the beads moved (NeighbourList::update).
+inline double kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
+                                      double* __restrict f, const double (&weight)[3], double a, double dt,
+                                      long begin, long end) {
+  double fastest = 0.0;
+#pragma omp simd reduction(max : fastest)
+  for (long k = begin; k < end; ++k) {
+    const double dv = a * f[k];
+    v[k] += dv;
+    x[k] += dt * v[k];
+    pv[k] = v[k] + dv;
+    fastest = std::max(fastest, std::abs(v[k]));
+  }
   for (long k = begin; k < end; k += 3)
-    for (int c = 0; c < 3; ++c) {
-      const double dv = a * f[k + c];
-      v[k + c] += dv;
-      x[k + c] += dt * v[k + c];
-      pv[k + c] = v[k + c] + dv;
-      f[k + c] = weight[c];
-    }
+    for (int c = 0; c < 3; ++c) f[k + c] = weight[c];
+  return fastest;
 }
 inline void kick_reset_part(double* __restrict w, double* __restrict t, double c, long begin, long end) {
   for (long k = begin; k < end; ++k) {
@@ -68,18 +74,22 @@ struct BeadRanges {
 // x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m (the
 // dashpots' overlap rates, contact_law.hpp: only the normal relative velocity counts there, to
 // which the spins add nothing, so no spin is predicted); then F = weight (N) and torque = 0, the
-// accumulators' start for the next force evaluation.
-inline void kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& force,
+// accumulators' start for the next force evaluation. Returns the largest |v| of a velocity
+// component in the drift (m/s).
+inline double kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& force,
                                std::vector<Vec3>& torque, const Vec3& weight, double h, double dt, double mass,
                                double inertia, bool rotations, const BeadRanges& ranges) {
   const double a = h / mass, c = h / inertia;
   const double w3[3] = {weight.x(), weight.y(), weight.z()};
-  ranges.run([&](long begin, long end, int) {
-    kick_drift_predict_part(flat(b.velocity), flat(b.position), flat(predicted_velocity), flat(force), w3, a, dt,
-                            begin, end);
+  double fastest[kMaxThreads] = {};  // per thread
+  ranges.run([&](long begin, long end, int t) {
+    fastest[t] = std::max(fastest[t], kick_drift_predict_part(flat(b.velocity), flat(b.position),
+                                                              flat(predicted_velocity), flat(force), w3, a, dt,
+                                                              begin, end));
     if (rotations) kick_reset_part(flat(b.spin), flat(torque), c, begin, end);
     else std::fill(flat(torque) + begin, flat(torque) + end, 0.0);
   });
+  return *std::max_element(fastest, fastest + ranges.threads);
 }
 
 // The second half: v += h F/m, w += h torque/I; returns the first bead whose velocity or spin is

@@ -54,8 +54,10 @@ NeighbourList::NeighbourList(double radius, double skin, double omega, int threa
 // displacements may be measured in any frame, and the list is kept while they are small in
 // either of two: the lab frame (beads flying free) or the frame turning with the vanes at
 // omega about +z (beads carried by a vane, whose lab speed is mostly the vane's).
-bool NeighbourList::update(const std::vector<Vec3>& positions, double time) {
+bool NeighbourList::update(const std::vector<Vec3>& positions, double time, double moved) {
   bool rebuild = built_at_.size() != positions.size();
+  moved_since_build_ += moved;
+  if (!rebuild && 2.0 * moved_since_build_ < skin_) return false;
   if (!rebuild) {
     // the rotation about z from the build's time to now, undone: x' = Rz(-angle) x
     const double angle = omega_ * (time - built_time_), c = std::cos(angle), s = std::sin(angle);
@@ -81,6 +83,7 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time) {
   if (rebuild) {
     build(positions);
     built_time_ = time;
+    moved_since_build_ = 0.0;
   }
   return rebuild;
 }

@@ -10,6 +10,7 @@
 #include <algorithm>
 #include <array>
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "vec3.hpp"
@@ -33,8 +34,11 @@ class NeighbourList {
  public:
   // omega: rad/s, the vanes' rate of turn about +z (see update); threads: of the build.
   NeighbourList(double radius, double skin, double omega = 0.0, int threads = 1);
-  // Rebuilds the list if needed; returns true if it did.
-  bool update(const std::vector<Vec3>& positions, double time);  // time: s
+  // Rebuilds the list if needed; returns true if it did. moved: m, a bound on how far any bead
+  // moved since the last call (infinity: not known); while the bounds' sum since the build is
+  // under half the skin, no two beads can have closed it, and the positions are not looked at.
+  bool update(const std::vector<Vec3>& positions, double time,  // time: s
+              double moved = std::numeric_limits<double>::infinity());
   const std::vector<BeadPair>& pairs() const { return pairs_; }
   // Listed pair q's contact history: whether it touched at the last force evaluation (0 or 1),
   // and what it held then (zero when it did not).
@@ -50,6 +54,7 @@ class NeighbourList {
   void build(const std::vector<Vec3>& positions);
   std::size_t slot(std::uint64_t key) const;  // the table slot of a cell key (or the empty slot for it)
   double cutoff_, skin_, cell_size_;  // m
+  double moved_since_build_ = std::numeric_limits<double>::infinity();  // m, the sum of update's bounds
   double omega_;  // rad/s
   double built_time_ = 0.0;  // s, the time of the last build
   std::vector<BeadPair> pairs_;

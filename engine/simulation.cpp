@@ -70,8 +70,11 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
 
 void Simulation::step() {
   const double h = 0.5 * d_.dt;
-  kick_drift_predict(beads_, predicted_velocity_, force_, torque_, weight_, h, d_.dt, d_.mass, d_.inertia,
-                     p_.rotations, {range_start_, threads_});
+  const double fastest = kick_drift_predict(beads_, predicted_velocity_, force_, torque_, weight_, h, d_.dt, d_.mass,
+                                            d_.inertia, p_.rotations, {range_start_, threads_});
+  // how far a bead can have moved: |dt v| <= sqrt(3) dt max|v_c|, with room for the rounding of
+  // x + dt v (under 2^-53 |x|, 1.1e-14 m within 100 m of the origin)
+  moved_ = std::sqrt(3.0) * d_.dt * fastest * (1.0 + 1e-12) + 2e-14;
   ++steps_;
   time_ = static_cast<double>(steps_) * d_.dt;
   compute_forces();
@@ -126,7 +129,7 @@ void Simulation::ThreadPart::fail(int bead, std::string what) {
 // the pairs, so that no two threads write the same bead and the sums do not depend on timing.
 // With one thread this is the plain sequential loop.
 void Simulation::compute_forces() {
-  neighbours_.update(beads_.position, time_);
+  neighbours_.update(beads_.position, time_, moved_);
   const int n = static_cast<int>(beads_.size());
   const int ranges = threads_;
   const long work = static_cast<long>(neighbours_.pairs().size()) + n;
@@ -497,7 +500,7 @@ void Simulation::release_wall(int k, const WallPlane& plane_before, const Contac
 // contacts that opened are those of the last evaluation's list that are not in this one. A bead
 // beyond the vanes (Vane::beyond) has left them for good and touches none.
 void Simulation::vane_forces(int first, int last, ThreadPart& part) {
-  const double R = p_.radius, dt = d_.dt, h = 0.5 * dt;
+  const double R = p_.radius, dt = d_.dt;
   const bool initial = steps_ == 0;
   const int count = vane_.count;
   const Vec3* __restrict x = beads_.position.data();

@@ -191,6 +191,7 @@ class Simulation {
   Beads beads_;
   std::vector<Vec3> force_, torque_;
   std::vector<Vec3> predicted_velocity_;  // at the time of the force evaluation (integrator.hpp)
+  double moved_ = std::numeric_limits<double>::infinity();  // m, a bound on any bead's move in the last step
   std::vector<WallContact> wall_;          // [bead * vane count + vane]
   std::vector<WallContact> disc_contact_;  // [bead]
   std::vector<char> left_;

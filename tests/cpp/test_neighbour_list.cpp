@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <random>
 #include <set>
 
@@ -143,4 +144,33 @@ TEST(NeighbourList, RebuildsWhenTwoDisplacementsCloseTheSkin) {
     x.back().x() += 0.03 * R;
   }
   EXPECT_EQ(builds_at, (std::vector<int>{0, 14, 28, 42, 56}));
+}
+
+// With a bound on each step's move, the list looks at the positions only once the bounds since
+// the build add up to half the skin: the rebuilds are those of the full check (the same mover
+// as above, with an exact and a loose bound), and a list told the beads stood still believes it
+// until then (the bound is the caller's promise: here it lies, to show the check is skipped).
+TEST(NeighbourList, SkipsTheCheckWhileTheBoundedMovesCannotCloseTheSkin) {
+  const double R = 0.003, skin = 0.4 * R;
+  std::vector<Vec3> bed;
+  for (int a = 0; a < 6; ++a)
+    for (int b = 0; b < 6; ++b) bed.push_back(Vec3(3 * R * a, 3 * R * b, 0));
+  bed.push_back(Vec3(-20 * R, 0, 5 * R));
+  for (const double bound : {0.03 * R, 0.05 * R}) {
+    std::vector<Vec3> x = bed;
+    NeighbourList list(R, skin);
+    std::vector<int> builds_at;
+    for (int step = 0; step <= 60; ++step) {
+      if (list.update(x, 0.0, step == 0 ? std::numeric_limits<double>::infinity() : bound))
+        builds_at.push_back(step);
+      x.back().x() += 0.03 * R;
+    }
+    EXPECT_EQ(builds_at, (std::vector<int>{0, 14, 28, 42, 56})) << "bound " << bound / R << " R";
+  }
+  std::vector<Vec3> x = bed;
+  NeighbourList list(R, skin);
+  ASSERT_TRUE(list.update(x, 0.0));
+  x.back().x() += 0.5 * R;  // past the skin in one move
+  EXPECT_FALSE(list.update(x, 0.0, 0.19 * R));  // 2 x 0.19 R < 0.4 R: not looked at
+  EXPECT_TRUE(list.update(x, 0.0, 0.02 * R));   // 2 x 0.21 R > 0.4 R: looked at, rebuilt
 }
