@@ -83,10 +83,10 @@ def free(runs_):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C1 not reproduced: the knee is there (slope 0.98 up to μ* ≈ 0.28 on the full sweep, 3 "
-    "packings) but μeff = Σ|T|/ΣN does not saturate: slope 0.3-0.37 above μ*, μeff ≈ 0.32 at "
-    "μ = 0.4 and 0.43-0.46 at μ = 0.8. The net friction |ΣT|/ΣN does saturate (0.27 at μ = 0.4, "
-    "0.30 at 0.8; test_net_friction_saturates): the tangential springs of the stuck contacts of "
+    "C1 not reproduced: the knee is there (slope 0.95 up to μ* ≈ 0.27 on the full sweep, 3 "
+    "packings) but μeff = Σ|T|/ΣN over the pressing contacts does not saturate: slope 0.36 above "
+    "μ*, μeff ≈ 0.31 at μ = 0.4 and 0.45 at μ = 0.8. The net friction |ΣT|/ΣN levels off (0.26 "
+    "at μ = 0.4, 0.29 at 0.8; test_net_friction_saturates): the tangential springs of the stuck contacts of "
     "rolling beads ring, so the magnitudes add while the net force saturates (see "
     "figures/out/REPORT.md)."))
 def test_c1_friction_follows_mu_then_saturates(runs):
@@ -103,12 +103,12 @@ def test_net_friction_saturates(runs):
     v = claims.check_net_saturation(runs["fig08"])
     n = v.numbers
     # "a saturation of the effective friction coefficient" (§4): above μ* the slope is at most
-    # 0.3 of the slope below (measured here: about 0.06).
+    # 0.3 of the slope below (measured here: about 0.07).
     assert n["slope above μ*"] <= 0.3 * n["slope below μ*"], explain(v)
     # "towards a value here around 0.3" (§4): the fitted level at the knee in [0.25, 0.35]
-    # (measured here: about 0.265; 0.30 at μ = 0.8).
+    # (measured here: about 0.253, on the full sweep 0.249; 0.29 at μ = 0.8).
     assert 0.25 <= n["net friction at the knee"] <= 0.35, explain(v)
-    # "around μ* ≈ 0.25" (§4): the knee within 0.25 ± 0.1, as for C1 (measured: about 0.27).
+    # "around μ* ≈ 0.25" (§4): the knee within 0.25 ± 0.1, as for C1 (measured: about 0.26).
     assert abs(n["μ*"] - 0.25) <= 0.1, explain(v)
     assert v.holds, explain(v)   # the same statements, as figures/claims.py writes them
 
@@ -124,9 +124,9 @@ def test_c3_fluctuations_grow_above_mu_02(runs):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C4 in part: Rs falls with μ (0.88 at μ = 0.05 to 0.02-0.03 at μ = 0.8), but μeff at Rs → 0 "
-    "is 0.43-0.46, not 0.33: μeff = Σ|T|/ΣN keeps growing with μ (same reading as C1; the net "
-    "friction |ΣT|/ΣN there is 0.30)."))
+    "C4 in part: Rs falls with μ (0.88 at μ = 0.05 to 0.026 at μ = 0.8), but μeff at Rs → 0 "
+    "is 0.45, not 0.33: μeff = Σ|T|/ΣN keeps growing with μ (same reading as C1; the net "
+    "friction |ΣT|/ΣN there is 0.29)."))
 def test_c4_sliding_ratio_falls_and_friction_saturates(runs):
     v = claims.check_c4(free(runs["fig08"]))
     assert v.holds, explain(v)
@@ -138,9 +138,9 @@ def test_c5_saturated_friction_depends_on_kt(runs):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C6 in part: the share differs along the vane (about 77 % in the first bin, 91 % in the "
+    "C6 in part: the share differs along the vane (76-80 % in the first bin, 87-95 % in the "
     "second, ~100 % beyond) but does not drop with μ (μ' = 0.4, 500 rpm: ratio largest/smallest "
-    "μ 0.98-1.06 in every bin): beads rolling side by side spin the same way, so their mutual "
+    "μ 0.98-1.05 in every bin): beads rolling side by side spin the same way, so their mutual "
     "contact slides whatever μ, and rolling at larger μ makes more such contacts."))
 def test_c6_sliding_contacts_drop_and_differ_along_the_vane(runs):
     chosen = [rd for rd in free(runs["fig12"]) if rd[0].value("vane.rpm") == 500]
@@ -159,10 +159,11 @@ def fig03_at(runs_, rpm):
 
 @pytest.mark.xfail(strict=True, reason=(
     "C8 not reproduced at any of the 20 choices of the method (windows ±1.5-2.5 R, signed I or "
-    "|I|, with or without t = 0; 500 rpm, 5 packings): I decreases in every layer at none (the "
-    "wall layer y = R stays at 0.034-0.054; y = 3 R rises at 18 of 20); the late I (median over "
-    "the layers) is 0.021-0.036, within a factor 3 of 0.01 at 12 choices. The shear rate at the "
-    "wall stays a fixed fraction of Ω while Vx(h − y) changes little as the flow thins."))
+    "|I|, with or without t = 0; 500 rpm, 5 packings): I decreases in every layer at one only "
+    "(±1.75 R windows, |I|; y = 3 R decreases at 1 of 20); the late I (median over the layers) "
+    "is 0.024-0.043, within a factor 3 of 0.01 at 4 choices, and both statements hold together "
+    "at none. The wall layer y = R stays ≈ 0.05 (test_wall_inertial_number_stays_near_005): its "
+    "shear rate stays a fixed fraction of Ω while Vx(h − y) changes little as the flow thins."))
 def test_c8_inertial_number_decreases_to_001(runs):
     v = claims.check_c8(fig03_at(runs["fig03"], 500))
     assert v.holds, explain(v)
@@ -178,13 +179,14 @@ def test_wall_inertial_number_stays_near_005(runs):
 
 
 @pytest.mark.xfail(strict=True, reason=(
-    "C9 not reproduced at any of the 18 choices of the method (∂Vx/∂y averaged over the layer "
-    "windows ±1.5-2.5 R or one plane over the depth; whole record with or without t = 0, or "
-    "Ωt ∈ [1, 2); 5 packings): (∂Vx/∂x)/(∂Vx/∂y) is 2.4-5.9 at 500 rpm and 2.2-4.9 at 700 rpm, "
-    "smaller at 700 rpm at every choice (2.2-2.4 with the figure's ±2 R windows, 3.2-4.0 with "
-    "one plane over the depth, 4.9-5.9 with that plane over the mid-passage). Both rates "
-    "scale with Ω (∂Vx/∂x ≈ 0.86-0.92 Ω, close to λΩ = 0.905 Ω for μ = 0.1), so the ratio "
-    "cannot grow past 5 above 600 rpm."))
+    "C9 not reproduced as a statement of the flow (18 choices of the method: ∂Vx/∂y averaged "
+    "over the layer windows ±1.5-2.5 R or one plane over the depth; whole record with or without "
+    "t = 0, or Ωt ∈ [1, 2); 5 packings): (∂Vx/∂x)/(∂Vx/∂y) is 2.42-5.11 at 500 rpm and "
+    "2.55-6.76 at 700 rpm (2.4-2.6 with the figure's ±2 R windows), above 5 at 700 rpm at the 2 "
+    "mid-passage choices only (±2.5 R windows 5.92, one plane 6.76; 4.35 and 5.11 at 500 rpm). "
+    "At every choice the 700/500 ratio is 1 within the noise of the packings "
+    "(test_gradient_ratio_does_not_grow_with_omega): both rates scale with Ω (∂Vx/∂x ≈ "
+    "0.86-0.92 Ω, close to λΩ = 0.905 Ω for μ = 0.1), so no rotation rate separates the flows."))
 def test_c9_traction_over_shear_above_5_beyond_600_rpm(runs):
     v = claims.check_c9(runs["fig03"])
     assert v.holds, explain(v)
