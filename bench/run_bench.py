@@ -103,7 +103,8 @@ ZETA = abs(math.log(E_REST)) / math.sqrt(math.pi ** 2 + math.log(E_REST) ** 2)
 BN_PAIR = 2.0 * math.sqrt(MASS / 2.0 * KN) * ZETA      # m* = m/2
 BN_WALL = 2.0 * math.sqrt(MASS * KN) * ZETA            # m* = m
 TC = math.pi / (math.sqrt(KN / (MASS / 2.0)) * math.sqrt(1.0 - ZETA ** 2))
-DT = TC / 50.0
+DT_FRACTION = 0.02               # dt = tc/50, SPEC's default; --dt-fraction changes it (friction table)
+DT = TC * DT_FRACTION
 PERIOD = 60.0 / RPM
 
 # Settings of the other codes (the fastest found here, see docs/performance.md)
@@ -227,6 +228,7 @@ class Runner:
                "--set", f"contact.clamp_normal={'true' if self.a.clamp else 'false'}",
                "--set", f"contact.mu_wall={mu!r}",
                "--set", f"run.rotations={'true' if rotations else 'false'}"]
+        cmd += ["--set", f"run.dt_fraction={getattr(self.a, 'dt_fraction', DT_FRACTION)!r}"]
         for x in sets:
             cmd += ["--set", x]
         cmd += ["-o", out, "--quiet"]
@@ -483,7 +485,7 @@ def friction_table(args):
     print(f"# friction table (issue 13, item 6): {RPM} rpm, mu' = {MU_BEAD}, probe x in "
           f"[{PROBE[0] / R:.0f} R, {PROBE[1] / R:.0f} R], z in [{PROBE[2] / R:.0f} R, "
           f"{PROBE[3] / R:.0f} R], {args.duration} s ({nsteps_for(args.duration)} steps of dt = "
-          f"tc/50 = {DT:.6e} s), {n} packings (seeds 1-{n}), the other codes sampled every "
+          f"tc/{1 / args.dt_fraction:g} = {DT:.6e} s), {n} packings (seeds 1-{n}), the other codes sampled every "
           f"{PROBE_EVERY} steps, vanedem every step", flush=True)
     print(f"# cases: " + ", ".join(f"mu = {mu} {'free' if free else 'blocked'}"
                                    for mu, free in cases), flush=True)
@@ -514,7 +516,8 @@ def friction_table(args):
     # the record of every run, beside the runs' files: --from-record prints the tables from it
     keys = ("loop", "cpu", "steps", "mu", "se", "mu_press", "se_press", "mu_allN", "se_allN",
             "mu_raw", "rs", "rs_se", "spin_check", "xmean", "pressing")
-    record = dict(revision=r.revision, duration=args.duration, packings=n, blocks=args.blocks,
+    record = dict(revision=r.revision, duration=args.duration, dt_fraction=args.dt_fraction,
+                  packings=n, blocks=args.blocks,
                   cases=[[mu, free] for mu, free in cases], minutes=elapsed / 60,
                   load_end=list(os.getloadavg()), date=time.strftime("%Y-%m-%d %H:%M %Z"),
                   runs={f"{c} {mu!r} {'free' if free else 'blocked'}":
@@ -542,8 +545,8 @@ def friction_report(record):
           + ("over the pressing contacts (N > 0), as SPEC" if pressing else
              "over ALL the touching contacts (the engine before issue 13): its mu_eff column is "
              "not SPEC's pressing-contact ratio; compare the third table"))
-    print(f"{record['date']}: {len(cases) * n * 3} runs of {record['duration']} s in "
-          f"{record['minutes']:.1f} min")
+    print(f"{record['date']}: {len(cases) * n * 3} runs of {record['duration']} s at dt = "
+          f"tc/{1 / record.get('dt_fraction', DT_FRACTION):g} in {record['minutes']:.1f} min")
 
     def table(title, key, sekey):
         rows = []
@@ -813,6 +816,9 @@ def main():
                     help="mu_eff and Rs of the three codes at several mu, rotations free and "
                          "blocked (issue 13)")
     ap.add_argument("--packings", type=int, default=3, help="--friction-table: packings per case")
+    ap.add_argument("--dt-fraction", type=float, default=DT_FRACTION,
+                    help="--friction-table: dt / tc for all three codes (0.02: tc/50, the default); "
+                         "a smaller step shows whose time-step error a difference is")
     ap.add_argument("--from-record", metavar="JSON", default=None,
                     help="print the friction table's tables again from the record a run of it "
                          "wrote (WORKDIR/friction_table.json), without running anything")
@@ -833,6 +839,11 @@ def main():
                     help="clamp the normal force at 0 (vanedem contact.clamp_normal, LIGGGHTS "
                          "limitForce; LAMMPS' gran/hooke/history has no such option)")
     a = ap.parse_args()
+    if a.dt_fraction != DT_FRACTION:
+        if not a.friction_table:
+            sys.exit("run_bench: --dt-fraction is for --friction-table")
+        global DT
+        DT = TC * a.dt_fraction
     if a.from_record:
         with open(a.from_record) as f:
             return friction_report(json.load(f))
