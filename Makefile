@@ -87,3 +87,10 @@ clean-runs:
 -include mk/animation.mk
 -include mk/spreader.mk
 -include mk/lammps.mk
+
+# The stored reference run of tests/python/test_reference_run.py, made again with this engine:
+# only when a change of the physics is meant (say why in the commit; docs/architecture.md).
+.PHONY: reference-run
+reference-run: $(VANEDEM)
+	$(VANEDEM) run tests/data/reference.toml -o tests/data/reference.h5 --quiet
+	rm -f tests/data/reference.xmf
