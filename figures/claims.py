@@ -8,7 +8,7 @@ from __future__ import annotations
 
 import math
 
-from dataclasses import dataclass, field
+from dataclasses import dataclass, field, fields
 
 import numpy as np
 
@@ -39,26 +39,31 @@ TEXT = {
 }
 
 
+def measured(label: str, default=None):
+    """A field of a claim's numbers, with the words the report prints before its value (the
+    text is for display only: code reads the field by its name)."""
+    return field(default=default, metadata={"label": label})
+
+
+def rows(numbers) -> list[tuple[str, object]]:
+    """(label, value) of every field of a claim's numbers that has a value, in their order."""
+    return [(f.metadata["label"], getattr(numbers, f.name)) for f in fields(numbers)
+            if getattr(numbers, f.name) is not None]
+
+
 @dataclass
 class Verdict:
+    """A check's outcome: whether the claim holds, its sub-statements (display text -> bool)
+    and the numbers measured (a dataclass of the check's own, read by field; rows() gives
+    them with their labels)."""
     claim: str
     holds: bool
-    numbers: dict = field(default_factory=dict)   # name -> value (floats, or text)
+    numbers: object
     parts: dict = field(default_factory=dict)     # sub-statement -> bool
 
     @property
     def text(self) -> str:
         return TEXT[self.claim]
-
-
-def _pick(runs, **where):
-    """Runs whose overrides have the given values (keys with '.' written as '__')."""
-    out = []
-    for run, data in runs:
-        values = dict(run.overrides)
-        if all(values.get(k.replace("__", ".")) == v for k, v in where.items()):
-            out.append((run, data))
-    return out
 
 
 def _means(runs, key, measure):
@@ -85,6 +90,25 @@ def friction_knee(runs, bootstrap: int = 400, measure=vd.run_mu_eff):
     return fit, ci
 
 
+@dataclass
+class KneeNumbers:
+    """The two-segment fit of a friction against μ (friction_knee), 95 % intervals as (lo, hi)."""
+    knee: float = measured("μ*")
+    knee_ci: tuple = measured("μ* 95 % CI")
+    plateau: float = measured("μeff at the knee")
+    plateau_ci: tuple = measured("μeff at the knee 95 % CI")
+    slope_below: float = measured("slope below μ*")
+    slope_below_ci: tuple = measured("slope below 95 % CI")
+    slope_above: float = measured("slope above μ*")
+    slope_above_ci: tuple = measured("slope above 95 % CI")
+    fit_rms: float = measured("fit rms")
+
+
+@dataclass
+class C1Numbers(KneeNumbers):
+    per_mu: dict = measured("μeff (free) per μ")   # μ -> (mean, 95 % half-width)
+
+
 def check_c1(runs) -> Verdict:
     fit, ci = friction_knee(runs)
     parts = {
@@ -97,14 +121,18 @@ def check_c1(runs) -> Verdict:
         # "towards a value here around 0.3" (§4): μeff at the knee within 0.3 ± 0.06 (20 %).
         "μeff at the knee within 0.3 ± 0.06": abs(fit.plateau - 0.3) <= 0.06,
     }
-    numbers = {"μ*": fit.knee, "μ* 95 % CI": ci["knee"], "μeff at the knee": fit.plateau,
-               "μeff at the knee 95 % CI": ci["plateau"], "slope below μ*": fit.slope_below,
-               "slope below 95 % CI": ci["slope_below"], "slope above μ*": fit.slope_above,
-               "slope above 95 % CI": ci["slope_above"], "fit rms": fit.rms}
-    mu, mean, half, _ = _means([rd for rd in runs if rd[0].value("run.rotations") is True],
-                               "contact.mu_wall", vd.run_mu_eff)
-    numbers["μeff (free) per μ"] = {float(m): (float(a), float(b)) for m, a, b in zip(mu, mean, half)}
+    numbers = C1Numbers(fit.knee, ci["knee"], fit.plateau, ci["plateau"], fit.slope_below,
+                        ci["slope_below"], fit.slope_above, ci["slope_above"], fit.rms,
+                        _per_mu([rd for rd in runs if rd[0].value("run.rotations") is True],
+                                vd.run_mu_eff))
     return Verdict("C1", all(parts.values()), numbers, parts)
+
+
+@dataclass
+class C2Numbers:
+    max_deviation: float = measured("max |μeff/μ − 1|")
+    at_mu: float = measured("at μ")
+    per_mu: dict = measured("μeff (blocked) per μ")   # μ -> (mean, 95 % half-width)
 
 
 def check_c2(runs) -> Verdict:
@@ -113,10 +141,8 @@ def check_c2(runs) -> Verdict:
     deviation = np.abs(mean / mu - 1)
     # "remains equal to the microscopic friction coefficient" (§4): within 10 % at every μ.
     parts = {"|μeff/μ − 1| ≤ 0.1 at every μ": bool(np.all(deviation <= 0.1))}
-    numbers = {"max |μeff/μ − 1|": float(deviation.max()),
-               "at μ": float(mu[np.argmax(deviation)]),
-               "μeff (blocked) per μ": {float(m): (float(a), float(b))
-                                        for m, a, b in zip(mu, mean, half)}}
+    numbers = C2Numbers(float(deviation.max()), float(mu[np.argmax(deviation)]),
+                        {float(m): (float(a), float(b)) for m, a, b in zip(mu, mean, half)})
     return Verdict("C2", all(parts.values()), numbers, parts)
 
 
@@ -128,6 +154,25 @@ def _per_mu(runs, measure):
 def net_ratio(data) -> float:
     """|ΣT⃗| / Σ|T| of a run (1 when every tangential force points the same way)."""
     return vd.run_net_friction(data) / vd.run_mu_eff(data)
+
+
+@dataclass
+class NetNumbers:
+    """The knee fit of check_net_saturation (as KneeNumbers, on the net friction)."""
+    knee: float = measured("μ*")
+    knee_ci: tuple = measured("μ* 95 % CI")
+    plateau: float = measured("net friction at the knee")
+    plateau_ci: tuple = measured("net friction at the knee 95 % CI")
+    slope_below: float = measured("slope below μ*")
+    slope_below_ci: tuple = measured("slope below 95 % CI")
+    slope_above: float = measured("slope above μ*")
+    slope_above_ci: tuple = measured("slope above 95 % CI")
+    slope_ratio: float = measured("slope above / slope below")
+    slope_ratio_ci: tuple = measured("slope ratio 95 % CI")
+    fit_rms: float = measured("fit rms")
+    per_mu: dict = measured("net friction (free) per μ")   # μ -> (mean, 95 % half-width)
+    share_free: dict = measured("|ΣT⃗|/Σ|T| (free) per μ")
+    share_blocked: dict = measured("|ΣT⃗|/Σ|T| (blocked) per μ")   # None without blocked runs
 
 
 def check_net_saturation(runs) -> Verdict:
@@ -147,16 +192,11 @@ def check_net_saturation(runs) -> Verdict:
     }
     free = [rd for rd in runs if rd[0].value("run.rotations") is True]
     blocked = [rd for rd in runs if rd[0].value("run.rotations") is False]
-    numbers = {"μ*": fit.knee, "μ* 95 % CI": ci["knee"], "net friction at the knee": fit.plateau,
-               "net friction at the knee 95 % CI": ci["plateau"],
-               "slope below μ*": fit.slope_below, "slope below 95 % CI": ci["slope_below"],
-               "slope above μ*": fit.slope_above, "slope above 95 % CI": ci["slope_above"],
-               "slope above / slope below": ratio, "slope ratio 95 % CI": ci["slope_ratio"],
-               "fit rms": fit.rms,
-               "net friction (free) per μ": _per_mu(free, vd.run_net_friction),
-               "|ΣT⃗|/Σ|T| (free) per μ": _per_mu(free, net_ratio)}
-    if blocked:
-        numbers["|ΣT⃗|/Σ|T| (blocked) per μ"] = _per_mu(blocked, net_ratio)
+    numbers = NetNumbers(fit.knee, ci["knee"], fit.plateau, ci["plateau"], fit.slope_below,
+                         ci["slope_below"], fit.slope_above, ci["slope_above"], ratio,
+                         ci["slope_ratio"], fit.rms, _per_mu(free, vd.run_net_friction),
+                         _per_mu(free, net_ratio),
+                         _per_mu(blocked, net_ratio) if blocked else None)
     return Verdict("net", all(parts.values()), numbers, parts)
 
 
@@ -174,6 +214,15 @@ def fluctuations(runs):
     return out
 
 
+@dataclass
+class C3Numbers:
+    per_mu: dict = measured("σ/mean, max excursion, fast σ/mean per μ")
+    low_std: float = measured("largest σ/mean at μ ≤ 0.2")
+    low_fast: float = measured("largest fast σ/mean at μ ≤ 0.2")
+    high_max: float = measured("largest excursion at μ > 0.2")
+    high_fast: float = measured("largest fast σ/mean at μ > 0.2")
+
+
 def check_c3(runs) -> Verdict:
     fl = fluctuations(runs)
     low = [v for mu, v in fl.items() if mu <= 0.2]
@@ -189,10 +238,8 @@ def check_c3(runs) -> Verdict:
         # and fast fluctuations (not only the slow drift) at least 3 times those at μ <= 0.2.
         "fast σ at some μ > 0.2 ≥ 3 × the largest at μ ≤ 0.2": high_fast >= 3 * low_fast,
     }
-    numbers = {"σ/mean, max excursion, fast σ/mean per μ": fl,
-               "largest σ/mean at μ ≤ 0.2": low_std, "largest fast σ/mean at μ ≤ 0.2": low_fast,
-               "largest excursion at μ > 0.2": high_max,
-               "largest fast σ/mean at μ > 0.2": high_fast}
+    numbers = C3Numbers(per_mu=fl, low_std=low_std, low_fast=low_fast, high_max=high_max,
+                        high_fast=high_fast)
     return Verdict("C3", all(parts.values()), numbers, parts)
 
 
@@ -200,6 +247,15 @@ def check_c3(runs) -> Verdict:
 
 def _rank(v):
     return np.argsort(np.argsort(v)).astype(float)
+
+
+@dataclass
+class C4Numbers:
+    spearman: float = measured("Spearman ρ(μ, Rs)")
+    smallest_rs: float = measured("smallest Rs")
+    at_mu: float = measured("at μ")
+    mu_eff_there: float = measured("μeff there")
+    rs_per_mu: dict = measured("Rs per μ")   # μ -> (mean, 95 % half-width)
 
 
 def check_c4(runs) -> Verdict:
@@ -217,13 +273,20 @@ def check_c4(runs) -> Verdict:
         "smallest Rs ≤ 0.1": rs[k] <= 0.1,
         "μeff at the smallest Rs within 0.33 ± 0.05": abs(mueff[k] - 0.33) <= 0.05,
     }
-    numbers = {"Spearman ρ(μ, Rs)": spearman, "smallest Rs": float(rs[k]),
-               "at μ": float(mu[k]), "μeff there": float(mueff[k]),
-               "Rs per μ": {float(m): (float(a), float(b)) for m, a, b in zip(mu, rs, rs_half)}}
+    numbers = C4Numbers(spearman=spearman, smallest_rs=float(rs[k]), at_mu=float(mu[k]),
+                        mu_eff_there=float(mueff[k]),
+                        rs_per_mu={float(m): (float(a), float(b)) for m, a, b in zip(mu, rs, rs_half)})
     return Verdict("C4", all(parts.values()), numbers, parts)
 
 
 # ----------------------------------------------------------------------------- C5 (fig. 10)
+
+@dataclass
+class C5Numbers:
+    per_kt: dict = measured("μeff per Kt (N/m)")   # Kt -> (mean, 95 % half-width)
+    spread: float = measured("spread of the means")
+    combined_half_width: float = measured("combined 95 % half-width")
+
 
 def check_c5(runs) -> Verdict:
     kt, mean, half, groups = _means(runs, "contact.kt", vd.run_mu_eff)
@@ -236,13 +299,20 @@ def check_c5(runs) -> Verdict:
         "extreme means differ beyond their 95 % intervals": spread > combined,
         "and by ≥ 5 % of the mean": spread >= 0.05 * float(np.mean(mean)),
     }
-    numbers = {"μeff per Kt (N/m)": {float(k): (float(a), float(b))
-                                     for k, a, b in zip(kt, mean, half)},
-               "spread of the means": spread, "combined 95 % half-width": combined}
+    numbers = C5Numbers(per_kt={float(k): (float(a), float(b)) for k, a, b in zip(kt, mean, half)},
+                        spread=spread, combined_half_width=combined)
     return Verdict("C5", all(parts.values()), numbers, parts)
 
 
 # ----------------------------------------------------------------------------- C6 (fig. 11)
+
+@dataclass
+class C6Numbers:
+    share_per_mu: dict = measured("share per μ (bins 0…B−1)")
+    drop_ratio: dict = measured("largest/smallest-μ ratio per bin")
+    sharpness: dict = measured("share of the drop in one step, per bin")
+    spread: float = measured("largest spread between bins")
+
 
 def check_c6(runs) -> Verdict:
     chosen = sorted(runs, key=lambda rd: rd[0].value("contact.mu_wall"))
@@ -268,11 +338,8 @@ def check_c6(runs) -> Verdict:
         # by at least 5 percentage points at some μ.
         "bins differ by ≥ 5 points at some μ": spread >= 0.05,
     }
-    numbers = {"share per μ (bins 0…B−1)": {float(m): [float(v) for v in row]
-                                             for m, row in zip(mu, share)},
-               "largest/smallest-μ ratio per bin": drop_ratio,
-               "share of the drop in one step, per bin": dict(zip(bins, sharp)),
-               "largest spread between bins": spread}
+    numbers = C6Numbers(share_per_mu={float(m): [float(v) for v in row] for m, row in zip(mu, share)},
+                        drop_ratio=drop_ratio, sharpness=dict(zip(bins, sharp)), spread=spread)
     return Verdict("C6", all(parts.values()), numbers, parts)
 
 
@@ -288,6 +355,16 @@ def energy_166R(data):
     er = vd.value_at_mean_x(data, "E_rot", x)
     w = vd.value_at_mean_x(data, "W_vane", x)
     return ef + er, (ef + er) / w, ef
+
+
+@dataclass
+class C7Numbers:
+    flatness: dict = measured("relative variation of free Ef + Er for μ ≥ 0.4, per Ω")
+    levels: dict = measured("saturated Ef + Er (J) per Ω")
+    level_spread: float = measured("spread of the saturated level (J) over Ω")
+    shares: dict = measured("saturated (Ef + Er)/W per Ω")
+    share_spread: float = measured("spread of the saturated share over Ω")
+    growth_blocked: dict = measured("blocked Ef(largest μ)/Ef(0.4) per Ω")
 
 
 def check_c7(runs, saturated_from: float = 0.4) -> Verdict:
@@ -326,12 +403,9 @@ def check_c7(runs, saturated_from: float = 0.4) -> Verdict:
         # "reduces the dissipated energy" (§6): blocked Ef above free Ef + Er at the largest μ.
         "blocked Ef above free Ef + Er at the largest μ, every Ω": all(blocked_above),
     }
-    numbers = {"relative variation of free Ef + Er for μ ≥ 0.4, per Ω": dict(zip(rpms, flat)),
-               "saturated Ef + Er (J) per Ω": dict(zip(rpms, sat_levels)),
-               "spread of the saturated level (J) over Ω": level_spread,
-               "saturated (Ef + Er)/W per Ω": dict(zip(rpms, sat_shares)),
-               "spread of the saturated share over Ω": share_spread,
-               "blocked Ef(largest μ)/Ef(0.4) per Ω": dict(zip(rpms, growth_blocked))}
+    numbers = C7Numbers(flatness=dict(zip(rpms, flat)), levels=dict(zip(rpms, sat_levels)),
+                        level_spread=level_spread, shares=dict(zip(rpms, sat_shares)),
+                        share_spread=share_spread, growth_blocked=dict(zip(rpms, growth_blocked)))
     return Verdict("C7", all(parts.values()), numbers, parts)
 
 
@@ -407,6 +481,23 @@ def inertial_table(runs) -> dict:
     return {m: layer_thirds(runs, m) for m in cg.inertial_methods()}
 
 
+@dataclass
+class C8Numbers:
+    choices: int = measured("choices")
+    choices_vary: str = measured("choices vary")
+    holds_at: list = measured("choices where C8 holds (both statements)")
+    decreasing_at: list = measured("choices where I decreases in every layer")
+    decreasing_per_layer: dict = measured("choices where I decreases, per layer (signed I, |I|)")
+    near_at: list = measured("choices where late I is within 0.01 × 3^±1")
+    late_range: tuple = measured("late I (median over layers), range over the choices (signed I, |I|)")
+    early_per_layer: dict = measured("early I (median, first third) per layer, range over the choices")
+    late_per_layer: dict = measured("late I (median, last third) per layer, range over the choices")
+    next_layer_late: dict = measured("late I at y = 3 R per window half-height (R), signed I, with t = 0")
+    late_per_choice: dict = measured("late I (median over layers) per choice")
+    at_default: dict = measured(f"early, late I per layer at the figure's choice ({cg.DEFAULT.label})")
+    spans: dict = measured("Ωt span of each layer's record (rad), figure's choice")
+
+
 def check_c8(runs) -> Verdict:
     table = inertial_table(runs)
     decreasing = {m: [l < e for e, l in zip(early, late)] for m, (early, late, _) in table.items()}
@@ -422,38 +513,44 @@ def check_c8(runs) -> Verdict:
         "late I within 0.01 × 3^±1, at every choice": all(near.values()),
     }
     default = table[cg.DEFAULT]
-    numbers = {
-        "choices": len(table),
-        "choices vary": f"windows ±{min(cg.WINDOWS):g}–{max(cg.WINDOWS):g} R × signed I or |I| "
-                        "× with or without t = 0",
-        "choices where C8 holds (both statements)":
-            [m.label for m in table if all(decreasing[m]) and near[m]],
-        "choices where I decreases in every layer":
-            [m.label for m, d in decreasing.items() if all(d)],
-        "choices where I decreases, per layer (signed I, |I|)": {
+    numbers = C8Numbers(
+        choices=len(table),
+        choices_vary=f"windows ±{min(cg.WINDOWS):g}–{max(cg.WINDOWS):g} R × signed I or |I| "
+                     "× with or without t = 0",
+        holds_at=[m.label for m in table if all(decreasing[m]) and near[m]],
+        decreasing_at=[m.label for m, d in decreasing.items() if all(d)],
+        decreasing_per_layer={
             layer: tuple(sum(d[i] for m, d in decreasing.items() if m.absolute_I is absolute)
                          for absolute in (False, True))
             for i, layer in enumerate(LAYER_NAMES)},
-        "choices where late I is within 0.01 × 3^±1": [m.label for m, ok in near.items() if ok],
-        "late I (median over layers), range over the choices (signed I, |I|)":
-            tuple(_span(v for m, v in level.items() if m.absolute_I is absolute)
-                  for absolute in (False, True)),
-        "early I (median, first third) per layer, range over the choices":
-            {layer: _span(t[0][i] for t in table.values()) for i, layer in enumerate(LAYER_NAMES)},
-        "late I (median, last third) per layer, range over the choices":
-            {layer: _span(t[1][i] for t in table.values()) for i, layer in enumerate(LAYER_NAMES)},
-        "late I at y = 3 R per window half-height (R), signed I, with t = 0":
-            {m.window: t[1][NEXT_LAYER] for m, t in table.items()
-             if not m.absolute_I and m.with_t0},
-        "late I (median over layers) per choice": {m.label: v for m, v in level.items()},
-        f"early, late I per layer at the figure's choice ({cg.DEFAULT.label})":
-            {layer: (default[0][i], default[1][i]) for i, layer in enumerate(LAYER_NAMES)},
-        "Ωt span of each layer's record (rad), figure's choice": dict(zip(LAYER_NAMES, default[2])),
-    }
+        near_at=[m.label for m, ok in near.items() if ok],
+        late_range=tuple(_span(v for m, v in level.items() if m.absolute_I is absolute)
+                         for absolute in (False, True)),
+        early_per_layer={layer: _span(t[0][i] for t in table.values())
+                         for i, layer in enumerate(LAYER_NAMES)},
+        late_per_layer={layer: _span(t[1][i] for t in table.values())
+                        for i, layer in enumerate(LAYER_NAMES)},
+        next_layer_late={m.window: t[1][NEXT_LAYER] for m, t in table.items()
+                         if not m.absolute_I and m.with_t0},
+        late_per_choice={m.label: v for m, v in level.items()},
+        at_default={layer: (default[0][i], default[1][i]) for i, layer in enumerate(LAYER_NAMES)},
+        spans=dict(zip(LAYER_NAMES, default[2])),
+    )
     return Verdict("C8", all(parts.values()), numbers, parts)
 
 
 WALL_I = (0.025, 0.1)   # "≈ 0.05": 0.05 × 2^±1
+
+
+@dataclass
+class WallLayerNumbers:
+    span: tuple = measured("I at y = R, first and last thirds, range over the choices")
+    outside_at: list = measured("choices where a third's I lies outside 0.05 × 2^±1 (its interval reaches in)")
+    intervals: dict = measured("I at y = R (first third, last third), 95 % intervals, per choice")
+    # what I at y = R is made of (wall_layer_fields): (first third, last third)
+    shear: tuple = measured("y = R, ∂Vx/∂y over Ω (first third, last third), figure's choice")
+    velocity: tuple = measured("y = R, Vx over Ωx (first third, last third), figure's choice")
+    depth: tuple = measured("y = R, h − y (R) (first third, last third), figure's choice")
 
 
 def check_wall_inertial_number(runs) -> Verdict:
@@ -470,30 +567,29 @@ def check_wall_inertial_number(runs) -> Verdict:
         "the last third, at every choice":
             all(third[2] >= lo and third[1] <= hi for pair in wall.values() for third in pair),
     }
-    numbers = {"I at y = R, first and last thirds, range over the choices": _span(values),
-               "choices where a third's I lies outside 0.05 × 2^±1 (its interval reaches in)":
-                   [label for label, pair in wall.items() if any(not lo <= t[0] <= hi for t in pair)],
-               "I at y = R (first third, last third), 95 % intervals, per choice": wall}
-    numbers.update(wall_layer_fields(runs))
+    numbers = WallLayerNumbers(
+        span=_span(values),
+        outside_at=[label for label, pair in wall.items() if any(not lo <= t[0] <= hi for t in pair)],
+        intervals=wall, **wall_layer_fields(runs))
     return Verdict("wall I", all(parts.values()), numbers, parts)
 
 
 def wall_layer_fields(runs) -> dict:
     """What I at y = R is made of (Eq. 2), at the figure's choice: the medians, over the first
     and the last third of the layer's record (as in layer_thirds), of the ensemble means of
-    ∂Vx/∂y / Ω, Vx / (Ω x) and h − y (in R)."""
+    ∂Vx/∂y / Ω, Vx / (Ω x) and h − y (in R), as WallLayerNumbers' shear, velocity, depth."""
     h = cg.ensemble_inertial(runs)
     data = runs[0][1]
     R, omega = data.radius, data.omega
     record = np.nonzero(np.isfinite(cg.finite_mean(h["I"], axis=0)[:, WALL_LAYER]))[0]
     third = max(len(record) // 3, 1)   # an empty record gives NaNs
-    series = {"∂Vx/∂y over Ω": h["dVx_dy"] / omega,
-              "Vx over Ωx": h["Vx"] / (omega * cg.SLAB_X * R),
-              "h − y (R)": h["h"] / R - cg.LAYER_Y[WALL_LAYER]}
+    series = {"shear": h["dVx_dy"] / omega,
+              "velocity": h["Vx"] / (omega * cg.SLAB_X * R),
+              "depth": h["h"] / R - cg.LAYER_Y[WALL_LAYER]}
     out = {}
     for name, values in series.items():
         mean = cg.finite_mean(values[:, :, WALL_LAYER], axis=0)[record]
-        out[f"y = R, {name} (first third, last third), figure's choice"] = (
+        out[name] = (
             _median(mean[:third]), _median(mean[-third:]))
     return out
 
@@ -525,6 +621,18 @@ def _ratio_group(method: cg.Method) -> str:
     return f"{gradient}, {passage}"
 
 
+@dataclass
+class C9Numbers:
+    choices: int = measured("choices")
+    choices_vary: str = measured("choices vary")
+    above_at: list = measured("choices where the ratio > 5 at every Ω > 600 rpm")
+    ratio_range: dict = measured("ratio per rpm, range over the choices")
+    ratio_by_group: dict = measured("ratio per rpm, range by gradient and snapshots")
+    traction_range: dict = measured("∂Vx/∂x over Ω per rpm, range over the choices")
+    shear_range: dict = measured("∂Vx/∂y over Ω per rpm, range over the choices")
+    per_choice: dict = measured("median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per choice and rpm")
+
+
 def check_c9(runs) -> Verdict:
     table = ratio_table(runs)
     rpms = sorted(next(iter(table.values())))
@@ -536,26 +644,20 @@ def check_c9(runs) -> Verdict:
     groups: dict = {}
     for m, row in table.items():
         groups.setdefault(_ratio_group(m), []).append(row)
-    numbers = {
-        "choices": len(table),
-        "choices vary": f"∂Vx/∂y averaged over the layers (windows ±{min(cg.WINDOWS):g}–"
-                        f"{max(cg.WINDOWS):g} R) or one plane over the depth × the whole "
-                        "record with or without t = 0, or Ωt ∈ "
-                        f"[{cg.MID_PASSAGE[0]:g}, {cg.MID_PASSAGE[1]:g})",
-        "choices where the ratio > 5 at every Ω > 600 rpm":
-            [m.label for m, ok in above.items() if ok],
-        "ratio per rpm, range over the choices":
-            {rpm: _span(row[rpm][0] for row in table.values()) for rpm in rpms},
-        "ratio per rpm, range by gradient and snapshots":
-            {group: {rpm: _span(row[rpm][0] for row in rows) for rpm in rpms}
-             for group, rows in groups.items()},
-        "∂Vx/∂x over Ω per rpm, range over the choices":
-            {rpm: _span(row[rpm][1] / omega[rpm] for row in table.values()) for rpm in rpms},
-        "∂Vx/∂y over Ω per rpm, range over the choices":
-            {rpm: _span(row[rpm][2] / omega[rpm] for row in table.values()) for rpm in rpms},
-        "median ratio, ∂Vx/∂x (1/s), ∂Vx/∂y (1/s) per choice and rpm":
-            {m.label: row for m, row in table.items()},
-    }
+    numbers = C9Numbers(
+        choices=len(table),
+        choices_vary=f"∂Vx/∂y averaged over the layers (windows ±{min(cg.WINDOWS):g}–"
+                     f"{max(cg.WINDOWS):g} R) or one plane over the depth × the whole "
+                     "record with or without t = 0, or Ωt ∈ "
+                     f"[{cg.MID_PASSAGE[0]:g}, {cg.MID_PASSAGE[1]:g})",
+        above_at=[m.label for m, ok in above.items() if ok],
+        ratio_range={rpm: _span(row[rpm][0] for row in table.values()) for rpm in rpms},
+        ratio_by_group={group: {rpm: _span(row[rpm][0] for row in rows_) for rpm in rpms}
+                        for group, rows_ in groups.items()},
+        traction_range={rpm: _span(row[rpm][1] / omega[rpm] for row in table.values()) for rpm in rpms},
+        shear_range={rpm: _span(row[rpm][2] / omega[rpm] for row in table.values()) for rpm in rpms},
+        per_choice={m.label: row for m, row in table.items()},
+    )
     return Verdict("C9", all(parts.values()), numbers, parts)
 
 
@@ -587,6 +689,15 @@ def ratio_growth(runs, method: cg.Method = cg.DEFAULT, resamples: int = BOOTSTRA
     return growth(np.arange(n)), float(lo), float(hi)
 
 
+@dataclass
+class RatioGrowthNumbers:
+    rpms: tuple = measured("rotation rates compared (rpm)")
+    growth_range: tuple = measured("ratio at the larger Ω / at the smaller, range over the choices")
+    growth: dict = measured("ratio at the larger Ω / at the smaller, 95 % interval, per choice")
+    sqrt_excluded_at: list = measured(
+        f"choices where growth as Ω^½ (× {SQRT_OMEGA_GROWTH:.2f}) is excluded (95 %)")
+
+
 def check_ratio_flat_in_omega(runs) -> Verdict:
     """Beside C9, whatever the choice of the method: the ratio does not grow with Ω, that is, no
     growth stands above the noise of the packings."""
@@ -601,16 +712,20 @@ def check_ratio_flat_in_omega(runs) -> Verdict:
         "reaching 1), at every choice":
             len(rpms) > 1 and all(lo <= 1.0 for _, lo, _ in growth.values()),
     }
-    numbers = {"rotation rates compared (rpm)": (low, high),
-               "ratio at the larger Ω / at the smaller, range over the choices":
-                   _span(g for g, _, _ in growth.values()),
-               "ratio at the larger Ω / at the smaller, 95 % interval, per choice": growth,
-               f"choices where growth as Ω^½ (× {SQRT_OMEGA_GROWTH:.2f}) is excluded (95 %)":
-                   [label for label, (_, _, hi) in growth.items() if hi < SQRT_OMEGA_GROWTH]}
+    numbers = RatioGrowthNumbers(
+        rpms=(low, high), growth_range=_span(g for g, _, _ in growth.values()), growth=growth,
+        sqrt_excluded_at=[label for label, (_, _, hi) in growth.items() if hi < SQRT_OMEGA_GROWTH])
     return Verdict("ratio-Ω", all(parts.values()), numbers, parts)
 
 
 # ----------------------------------------------------------------------------- C10 (fig. 6)
+
+@dataclass
+class C10Numbers:
+    mu: float = measured("μ")
+    first: tuple = measured("first layer: beads, mean Rθ̇ (m/s)")
+    changing: tuple = measured("changing layer: beads, mean Rθ̇ before arrival (m/s)")
+
 
 def check_c10(runs) -> Verdict:
     run, data = max(runs, key=lambda rd: rd[0].value("contact.mu_wall"))
@@ -621,8 +736,6 @@ def check_c10(runs) -> Verdict:
     # The sign of Rθ̇ depends on a convention the paper leaves open (its Eq. 8 makes a bead
     # rolling outward have Rθ̇ = ẋ > 0); the claim checked is the opposite sign.
     parts = {"opposite signs of the mean Rθ̇ of the two groups": bool(first * changing < 0)}
-    numbers = {"μ": float(run.value("contact.mu_wall")),
-               "first layer: beads, mean Rθ̇ (m/s)": (int(len(g["first"])), first),
-               "changing layer: beads, mean Rθ̇ before arrival (m/s)":
-                   (int(len(g["changing"])), changing)}
+    numbers = C10Numbers(mu=float(run.value("contact.mu_wall")), first=(int(len(g["first"])), first),
+                         changing=(int(len(g["changing"])), changing))
     return Verdict("C10", all(parts.values()), numbers, parts)

@@ -12,6 +12,7 @@ import datetime
 import os
 from pathlib import Path
 
+import catalog
 import report
 import vanedem_data as vd
 
@@ -58,22 +59,23 @@ def headline(figure: str, figure_claims, root: Path) -> str:
             return HEADLINES[figure](runs)
         parts = []
         for claim in figure_claims:
-            check = report.CHECKS[claim][1]
-            chosen = runs
-            if claim == "C3":
-                chosen = [rd for rd in runs if rd[0].value("run.rotations") is True]
-            v = check(chosen)
+            v = report.CHECKS[claim](report.claim_runs(claim))
             parts.append(f"{claim} {'holds' if v.holds else 'does not hold'}: {report.KEY_NUMBERS[claim](v.numbers)}")
         return "; ".join(parts)
     except vd.MissingSeries as error:
         return f"not available: {error}"
+    except SystemExit:   # a claim judged on another figure's runs (catalog.CLAIM_RUNS), not made
+        return "runs not made"
 
 
 def main():
     rows = []
     engines_seen = {}
-    for figure, title, figure_claims in report.FIGURES:
-        cells = {name: headline(figure, figure_claims, root) for name, root in ENGINES.items()}
+    for figure, entry in catalog.FIGURES.items():
+        if not entry.paper:
+            continue
+        title = entry.title
+        cells = {name: headline(figure, entry.claims, root) for name, root in ENGINES.items()}
         note = LAMMPS_OUT / f"{figure}.txt"
         drawn = note.read_text().strip() if note.exists() else "not made"
         rows.append((figure, title, cells, drawn))

@@ -1,5 +1,7 @@
 """The words of the report: what each figure shows, and a physical reading of a claim that the
-model does not reproduce. Numbers are never written here; they come from the runs."""
+model does not reproduce. The measured numbers in a reading are the verdicts' fields (claims.py),
+read by name; the few constants of the text (1/(7λ) = 0.17, λ = 0.905 at μ = 0.1, the paper's
+0.3 and 0.33) are given with the formula or the sentence they come from."""
 from __future__ import annotations
 
 CAPTIONS = {
@@ -84,9 +86,9 @@ def _ci(pair) -> str:
 def _c1(n, net=None):
     spec = (
         f"Read as SPEC's Eq. 7, μeff = Σ|T|/ΣN, the transition is there: μeff follows μ (slope "
-        f"{n['slope below μ*']:.2f}) up to μ* = {n['μ*']:.2f}, where the beads at the wall start "
+        f"{n.slope_below:.2f}) up to μ* = {n.knee:.2f}, where the beads at the wall start "
         "to roll (fig. 9: Rs falls from about 0.9 to 0.1 between μ = 0.05 and 0.4). But above μ* "
-        f"the slope only falls to {n['slope above μ*']:.2f}: μeff keeps growing with μ instead "
+        f"the slope only falls to {n.slope_above:.2f}: μeff keeps growing with μ instead "
         "of saturating. ")
     if net is None:
         return spec + (
@@ -96,19 +98,19 @@ def _c1(n, net=None):
             "in the dense flow the second layer spins the other way (fig. 7) and brakes the "
             "first layer's rolling, and a stuck contact supplies that braking up to μN.")
     m = net.numbers
-    per_mu = m["net friction (free) per μ"]
+    per_mu = m.per_mu
     top = max(per_mu)
-    share = m["|ΣT⃗|/Σ|T| (free) per μ"]
-    blocked = m.get("|ΣT⃗|/Σ|T| (blocked) per μ", {})
+    share = m.share_free
+    blocked = m.share_blocked or {}
     means = {mu: value[0] for mu, value in share.items()}
     verdict = ("the claim is reproduced" if net.holds
                else "the claim is not reproduced either, as checked")
     text = spec + (
         "Read on the net force, |ΣT⃗|/ΣN (the magnitude of the vector sum of the same tangential "
-        f"forces), {verdict}: it follows μ (slope {m['slope below μ*']:.2f}) up to "
-        f"μ* = {m['μ*']:.3f} {_ci(m['μ* 95 % CI'])}, then its slope falls to "
-        f"{m['slope above μ*']:.3f} ({m['slope above / slope below']:.2f} of the slope below), "
-        f"at {m['net friction at the knee']:.3f} {_ci(m['net friction at the knee 95 % CI'])} "
+        f"forces), {verdict}: it follows μ (slope {m.slope_below:.2f}) up to "
+        f"μ* = {m.knee:.3f} {_ci(m.knee_ci)}, then its slope falls to "
+        f"{m.slope_above:.3f} ({m.slope_ratio:.2f} of the slope below), "
+        f"at {m.plateau:.3f} {_ci(m.plateau_ci)} "
         f"at the knee and {per_mu[top][0]:.3f} ± {per_mu[top][1]:.3f} at μ = {top:g} (the "
         "paper: 'a saturation ... towards a value here around 0.3'). "
         "The two readings part where the tangential forces stop pointing one way: "
@@ -134,12 +136,12 @@ def _c1(n, net=None):
 
 def _c4(n, net=None):
     text = (
-        f"Rs does fall with μ (rank correlation {n['Spearman ρ(μ, Rs)']:.2f}), down to "
-        f"{n['smallest Rs']:.3f} at μ = {n['at μ']:g}, but SPEC's μeff = Σ|T|/ΣN there is "
-        f"{n['μeff there']:.2f}, not 0.33: it keeps growing with μ (see C1).")
+        f"Rs does fall with μ (rank correlation {n.spearman:.2f}), down to "
+        f"{n.smallest_rs:.3f} at μ = {n.at_mu:g}, but SPEC's μeff = Σ|T|/ΣN there is "
+        f"{n.mu_eff_there:.2f}, not 0.33: it keeps growing with μ (see C1).")
     if net is None:
         return text + " (No net friction |ΣT⃗|/ΣN in these run files: older engine.)"
-    value = net.numbers["net friction (free) per μ"].get(n["at μ"])
+    value = net.numbers.per_mu.get(n.at_mu)
     if value is None:
         return text
     return text + (
@@ -162,24 +164,24 @@ def _choices(labels) -> str:
 
 
 def _c8(n):
-    count, half = n["choices"], n["choices"] // 2
-    signed, absolute = n["late I (median over layers), range over the choices (signed I, |I|)"]
-    near = n["choices where late I is within 0.01 × 3^±1"]
+    count, half = n.choices, n.choices // 2
+    signed, absolute = n.late_range
+    near = n.near_at
     others = "above it at the others" if min(signed[0], absolute[0]) > 0.01 / 3 else \
         "outside it at the others"
     per_layer = "; ".join(f"{layer}: {a} and {b}" for layer, (a, b) in
-                          n["choices where I decreases, per layer (signed I, |I|)"].items())
-    early = n["early I (median, first third) per layer, range over the choices"]
+                          n.decreasing_per_layer.items())
+    early = n.early_per_layer
     upper = ", ".join(f"{layer}: {_range(v)}" for layer, v in list(early.items())[2:])
-    next_layer = n["late I at y = 3 R per window half-height (R), signed I, with t = 0"]
-    span = n["Ωt span of each layer's record (rad), figure's choice"]
+    next_layer = n.next_layer_late
+    span = n.spans
     return (
-        f"Over the {count} choices of the method ({n['choices vary']}; the paper gives none), "
-        f"C8 holds at: {_choices(n['choices where C8 holds (both statements)'])}. In the last "
+        f"Over the {count} choices of the method ({n.choices_vary}; the paper gives none), "
+        f"C8 holds at: {_choices(n.holds_at)}. In the last "
         f"third of the record I (median over the layers) is {_range(signed)} signed and "
         f"{_range(absolute)} as |I|: within a factor 3 of the paper's 0.01 at {len(near)} of "
         f"the {count} choices, {others}. It decreases in every layer at: "
-        f"{_choices(n['choices where I decreases in every layer'])}. The number of choices "
+        f"{_choices(n.decreasing_at)}. The number of choices "
         f"where it decreases, per layer, of {half} signed and {half} as |I|: {per_layer}. "
         "During the impact of the vane the signed I of the upper layers swings through 0, so "
         f"their early medians are near 0 or below (early I over the choices, {upper}); read "
@@ -194,35 +196,35 @@ def _c8(n):
 
 
 def _c9(n):
-    ranges = n["ratio per rpm, range over the choices"]
+    ranges = n.ratio_range
 
     def at(table, unit=""):
         return ", ".join(f"{_range(table[rpm], 2)}{unit} at {rpm:g} rpm" for rpm in ranges)
 
     by_group = "; ".join(f"{group}: {at(values)}" for group, values in
-                         n["ratio per rpm, range by gradient and snapshots"].items())
+                         n.ratio_by_group.items())
     return (
         "The flow is traction-dominated, by a factor that depends on the method more than on "
-        f"Ω. Over the {n['choices']} choices of the method ({n['choices vary']}; the paper gives "
+        f"Ω. Over the {n.choices} choices of the method ({n.choices_vary}; the paper gives "
         f"none) the ratio is {at(ranges)}; by estimate, {by_group}. A window that holds the "
         "wall layer and beads of the next (the windows around y = R, and those around 3 R "
         "from ±2 R on) measures the slip between them as shear, "
         "which raises ∂Vx/∂y and lowers the ratio; one plane over the whole depth spreads that "
         "slip over the depth; the mid-passage leaves out the impact and the thinning tail of "
         "the flow. Above 5 at every Ω > 600 rpm at: "
-        f"{_choices(n['choices where the ratio > 5 at every Ω > 600 rpm'])}. What holds at "
+        f"{_choices(n.above_at)}. What holds at "
         "every choice, checked on its own above: the ratio does not grow with Ω. Both rates "
         "scale with Ω: ∂Vx/∂x = "
-        f"{at(n['∂Vx/∂x over Ω per rpm, range over the choices'], ' Ω')}, close to λΩ, "
+        f"{at(n.traction_range, ' Ω')}, close to λΩ, "
         "λ = √(1 + μ²) − μ = 0.905 the growth rate of a bead sliding out at μ = 0.1 "
         "(x ∝ e^{λΩt}), and ∂Vx/∂y = "
-        f"{at(n['∂Vx/∂y over Ω per rpm, range over the choices'], ' Ω')}. With gravity and "
+        f"{at(n.shear_range, ' Ω')}. With gravity and "
         "the contact time negligible against 1/Ω, nothing else sets a time scale, so the "
         "ratio cannot grow with Ω as the paper's 'above 600 rpm' implies.")
 
 
 def _c6(n):
-    ratios = n["largest/smallest-μ ratio per bin"]
+    ratios = n.drop_ratio
     lo, hi = min(ratios.values()), max(ratios.values())
     return (
         "The share of sliding bead-bead contacts does not drop with μ: from the smallest to the "

@@ -7,33 +7,28 @@ import math
 
 import numpy as np
 
+import catalog
 import claims
 import readings
 import time_step
 import vanedem_data as vd
 
-FIGURES = [
-    ("fig01", "The set-up at t = 0", []),
-    ("fig02", "Top views at four angular displacements", []),
-    ("fig03", "Inertial number I on the slab x = 33 R", ["C8"]),
-    ("fig04", "Inertial numbers J, J' and the traction/shear ratio", ["C9"]),
-    ("fig05", "Effective friction μeff(t) in the probe", ["C3"]),
-    ("fig06", "Spin of tracked beads", ["C10"]),
-    ("fig07", "Mean spin per layer near the vane (measured, in place of the schematic)", []),
-    ("fig08", "Mean effective friction vs μ, rotations free and blocked", ["C1", "C2"]),
-    ("fig09", "Mean effective friction vs sliding ratio", ["C4"]),
-    ("fig10", "Mean effective friction vs Kt", ["C5"]),
-    ("fig11", "Sliding bead-bead contacts vs μ along the vane", ["C6"]),
-    ("fig12", "Ef + Er at x = 166 R vs μ and Ω", ["C7"]),
-]
-
+# The check of each claim of SPEC §6; which figure shows it, and on which runs it is judged, is
+# the catalog's (catalog.FIGURES, catalog.claim_figures).
 CHECKS = {
-    "C1": ("fig08", claims.check_c1), "C2": ("fig08", claims.check_c2),
-    "C3": ("fig08", claims.check_c3), "C4": ("fig09", claims.check_c4),
-    "C5": ("fig10", claims.check_c5), "C6": ("fig11", claims.check_c6),
-    "C7": ("fig12", claims.check_c7), "C8": ("fig03", claims.check_c8),
-    "C9": ("fig04", claims.check_c9), "C10": ("fig06", claims.check_c10),
+    "C1": claims.check_c1, "C2": claims.check_c2, "C3": claims.check_c3, "C4": claims.check_c4,
+    "C5": claims.check_c5, "C6": claims.check_c6, "C7": claims.check_c7, "C8": claims.check_c8,
+    "C9": claims.check_c9, "C10": claims.check_c10,
 }
+
+
+def claim_runs(claim: str) -> list:
+    """The runs a claim is judged on: its figure's (catalog.claim_figures), with free rotations
+    only for C3 (fig. 5's claim over the fig. 8 sweep)."""
+    runs = vd.figure_runs(catalog.claim_figures()[claim])
+    if claim == "C3":
+        runs = [rd for rd in runs if rd[0].value("run.rotations") is True]
+    return runs
 
 
 def fmt(value, digits: int = 3) -> str:
@@ -56,33 +51,33 @@ def fmt(value, digits: int = 3) -> str:
 
 
 KEY_NUMBERS = {
-    "C1": lambda n: (f"μ* = {n['μ*']:.3f} {fmt(n['μ* 95 % CI'])}, slope {n['slope below μ*']:.2f} "
-                     f"below, {n['slope above μ*']:.2f} above; μeff(0.8) = "
-                     f"{n['μeff (free) per μ'].get(0.8, (float('nan'),))[0]:.2f}"),
-    "C2": lambda n: f"max |μeff/μ − 1| = {n['max |μeff/μ − 1|']:.3f}",
-    "C3": lambda n: (f"σ/mean ≤ {n['largest σ/mean at μ ≤ 0.2']:.3f} for μ ≤ 0.2; excursions up "
-                     f"to {n['largest excursion at μ > 0.2']:.2f} above"),
-    "C4": lambda n: (f"Rs → {n['smallest Rs']:.3f} at μ = {n['at μ']:g}, where μeff = "
-                     f"{n['μeff there']:.2f}"),
-    "C5": lambda n: (f"μeff spans {n['spread of the means']:.3f} over Kt (95 % half-width "
-                     f"{n['combined 95 % half-width']:.3f})"),
-    "C6": lambda n: (f"largest/smallest-μ ratio {fmt(min(n['largest/smallest-μ ratio per bin'].values()))}"
-                     f"–{fmt(max(n['largest/smallest-μ ratio per bin'].values()))}; bins differ by "
-                     f"{n['largest spread between bins']:.2f}"),
-    "C7": lambda n: (f"saturated (Ef + Er)/W = {fmt(list(n['saturated (Ef + Er)/W per Ω'].values()))} "
-                     f"over Ω; blocked Ef grows ×{min(n['blocked Ef(largest μ)/Ef(0.4) per Ω'].values()):.2f}"),
+    "C1": lambda n: (f"μ* = {n.knee:.3f} {fmt(n.knee_ci)}, slope {n.slope_below:.2f} "
+                     f"below, {n.slope_above:.2f} above; μeff(0.8) = "
+                     f"{n.per_mu.get(0.8, (float('nan'),))[0]:.2f}"),
+    "C2": lambda n: f"max |μeff/μ − 1| = {n.max_deviation:.3f}",
+    "C3": lambda n: (f"σ/mean ≤ {n.low_std:.3f} for μ ≤ 0.2; excursions up "
+                     f"to {n.high_max:.2f} above"),
+    "C4": lambda n: (f"Rs → {n.smallest_rs:.3f} at μ = {n.at_mu:g}, where μeff = "
+                     f"{n.mu_eff_there:.2f}"),
+    "C5": lambda n: (f"μeff spans {n.spread:.3f} over Kt (95 % half-width "
+                     f"{n.combined_half_width:.3f})"),
+    "C6": lambda n: (f"largest/smallest-μ ratio {fmt(min(n.drop_ratio.values()))}"
+                     f"–{fmt(max(n.drop_ratio.values()))}; bins differ by "
+                     f"{n.spread:.2f}"),
+    "C7": lambda n: (f"saturated (Ef + Er)/W = {fmt(list(n.shares.values()))} "
+                     f"over Ω; blocked Ef grows ×{min(n.growth_blocked.values()):.2f}"),
     "C8": lambda n: (
         "late I (median over layers) "
-        + fmt_range(*n["late I (median over layers), range over the choices (signed I, |I|)"])
-        + f" over {n['choices']} choices of the method; decreasing in every layer at "
-        f"{len(n['choices where I decreases in every layer'])} of them"),
+        + fmt_range(*n.late_range)
+        + f" over {n.choices} choices of the method; decreasing in every layer at "
+        f"{len(n.decreasing_at)} of them"),
     "C9": lambda n: (
         "ratio " + ", ".join(f"{fmt_range(v, digits=2)} at {rpm:g} rpm"
-                             for rpm, v in n["ratio per rpm, range over the choices"].items())
-        + f" over {n['choices']} choices of the method; > 5 above 600 rpm at "
-        f"{len(n['choices where the ratio > 5 at every Ω > 600 rpm'])} of them"),
-    "C10": lambda n: (f"first layer {n['first layer: beads, mean Rθ̇ (m/s)'][1]:+.2f} m/s, "
-                      f"changing layer {n['changing layer: beads, mean Rθ̇ before arrival (m/s)'][1]:+.2f} m/s"),
+                             for rpm, v in n.ratio_range.items())
+        + f" over {n.choices} choices of the method; > 5 above 600 rpm at "
+        f"{len(n.above_at)} of them"),
+    "C10": lambda n: (f"first layer {n.first[1]:+.2f} m/s, "
+                      f"changing layer {n.changing[1]:+.2f} m/s"),
 }
 
 
@@ -99,10 +94,10 @@ COMPANIONS = {"C8": claims.check_wall_inertial_number, "C9": claims.check_ratio_
 COMPANION_KEY_NUMBERS = {
     "wall I": lambda n: (
         "I at y = R "
-        + fmt_range(n["I at y = R, first and last thirds, range over the choices"]), "≈ 0.05"),
+        + fmt_range(n.span), "≈ 0.05"),
     "ratio-Ω": lambda n: (
-        "ratio at {1:g} / at {0:g} rpm ".format(*n["rotation rates compared (rpm)"])
-        + fmt_range(n["ratio at the larger Ω / at the smaller, range over the choices"],
+        "ratio at {1:g} / at {0:g} rpm ".format(*n.rpms)
+        + fmt_range(n.growth_range,
                     digits=2), "does not grow with Ω"),
 }
 
@@ -116,14 +111,14 @@ def net_key_numbers(net, verdict) -> str:
     n = net.numbers
     if verdict.claim == "C1":
         word = "saturates" if net.holds else "does not saturate as checked"
-        per_mu = n["net friction (free) per μ"]
+        per_mu = n.per_mu
         top = max(per_mu)
-        return (f"; net |ΣT|/ΣN {word}: {n['net friction at the knee']:.3f} "
-                f"{fmt(n['net friction at the knee 95 % CI'])} at μ* = {n['μ*']:.3f} "
-                f"{fmt(n['μ* 95 % CI'])}, slope {n['slope above μ*']:.2f} above, "
+        return (f"; net |ΣT|/ΣN {word}: {n.plateau:.3f} "
+                f"{fmt(n.plateau_ci)} at μ* = {n.knee:.3f} "
+                f"{fmt(n.knee_ci)}, slope {n.slope_above:.2f} above, "
                 f"{per_mu[top][0]:.3f} ± {per_mu[top][1]:.3f} at μ = {top:g}")
-    mu = verdict.numbers["at μ"]
-    value = n["net friction (free) per μ"].get(mu)
+    mu = verdict.numbers.at_mu
+    value = n.per_mu.get(mu)
     return f"; net |ΣT|/ΣN there {value[0]:.2f}" if value else ""
 
 
@@ -141,7 +136,7 @@ def net_section(net, missing: str) -> list[str]:
              + verdict_word(net) + ".", ""]
     lines += [f"- {'✔' if ok else '✘'} {part}" for part, ok in net.parts.items()]
     lines += ["", "Measured:", ""]
-    lines += [f"- {name}: {fmt(value)}" for name, value in net.numbers.items()]
+    lines += [f"- {name}: {fmt(value)}" for name, value in claims.rows(net.numbers)]
     return lines + [""]
 
 
@@ -150,7 +145,7 @@ def time_step_section(study) -> list[str]:
     n = study[0].values.shape[1]
     default = time_step.DEFAULT_DT_FRACTION
     runs = sum(c.values.size for c in study if c.statistic == time_step.STATISTICS[0].name)
-    lines = ["## The time step: how far the default dt is from dt → 0", "",
+    lines = [f"## {catalog.FIGURES['convergence'].title}", "",
              "![convergence](convergence.png)", "", readings.CAPTIONS["convergence"], "",
              f"Runs: {runs} of `experiments/convergence.toml` ({n} packings per point, dt from "
              f"{time_step.dt_label(study[0].dt_fractions[0])} to "
@@ -200,17 +195,15 @@ def companion_section(companion) -> list[str]:
              f"`tests/python/test_claims.py`): {verdict_word(companion)}.", ""]
     lines += [f"- {'✔' if ok else '✘'} {part}" for part, ok in companion.parts.items()]
     lines += ["", "Measured:", ""]
-    lines += [f"- {name}: {fmt(value)}" for name, value in companion.numbers.items()]
+    lines += [f"- {name}: {fmt(value)}" for name, value in claims.rows(companion.numbers)]
     return lines + [""]
 
 
 def main():
     verdicts, companions = {}, {}
-    for claim, (figure, check) in CHECKS.items():
-        runs = vd.figure_runs(figure)
-        if claim == "C3":   # fig. 5's claim, judged over all packings of the fig. 8 sweep
-            runs = [rd for rd in runs if rd[0].value("run.rotations") is True]
-        verdicts[claim] = check(runs)
+    for claim in CHECKS:
+        runs = claim_runs(claim)
+        verdicts[claim] = CHECKS[claim](runs)
         if claim in COMPANIONS:
             companions[claim] = COMPANIONS[claim](runs)
     net, missing = None, ""
@@ -220,7 +213,7 @@ def main():
         missing = str(error)
         print(f"report: no net-friction reading: {missing}")
     any_run = vd.figure_runs("fig08")[0][1]
-    all_runs = sorted({run_file for figure, _, _ in FIGURES
+    all_runs = sorted({run_file for figure, entry in catalog.FIGURES.items() if entry.paper
                        for run_file in (str(vd.run_path(r)) for r, _ in vd.figure_runs(figure))})
     wall = sum(float(vd.RunData(p).attrs.get("wall_time", 0.0)) for p in all_runs)
     lines = [
@@ -251,12 +244,14 @@ def main():
         lines.append("| " + " | ".join(c.replace("|", "\\|") for c in cells) + " |")
     lines.append("")
     lines += time_step_section(time_step.study())
-    for figure, title, figure_claims in FIGURES:
-        lines += [f"## {figure}: {title}", "", f"![{figure}]({figure}.png)", ""]
+    for figure, entry in catalog.FIGURES.items():
+        if not entry.paper:
+            continue
+        lines += [f"## {figure}: {entry.title}", "", f"![{figure}]({figure}.png)", ""]
         lines += [readings.CAPTIONS[figure], ""]
         runs = vd.figure_runs(figure)
         lines += [f"Runs: {len(runs)} of `experiments/{runs[0][0].experiment}.toml`.", ""]
-        for claim in figure_claims:
+        for claim in entry.claims:
             v = verdicts[claim]
             lines += [f"### {claim}: {v.text}", "", f"Verdict: {verdict_word(v)}.", ""]
             for part, ok in v.parts.items():
@@ -264,7 +259,7 @@ def main():
             lines.append("")
             lines.append("Measured:")
             lines.append("")
-            for name, value in v.numbers.items():
+            for name, value in claims.rows(v.numbers):
                 lines.append(f"- {name}: {fmt(value)}")
             lines.append("")
             if claim == "C1":

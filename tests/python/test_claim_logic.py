@@ -23,8 +23,8 @@ def fig08_runs(synthetic_runs, monkeypatch):
 def test_c1_finds_the_knee_put_in(fig08_runs):
     v = claims.check_c1(fig08_runs)
     assert v.holds, v.parts
-    assert v.numbers["μ*"] == pytest.approx(0.3, abs=0.03)
-    assert v.numbers["μeff at the knee"] == pytest.approx(0.3, abs=0.02)
+    assert v.numbers.knee == pytest.approx(0.3, abs=0.03)
+    assert v.numbers.plateau == pytest.approx(0.3, abs=0.02)
 
 
 def test_c2_blocked_follows_mu(fig08_runs):
@@ -44,9 +44,9 @@ def test_net_saturation_finds_the_knee_put_in(fig08_runs):
     # synthetic: ΣT⃗ = (−0.98, −0.1) Σ|T|, so the net friction is 0.985 min(μ, 0.3)
     v = claims.check_net_saturation(fig08_runs)
     assert v.holds, v.parts
-    assert v.numbers["μ*"] == pytest.approx(0.3, abs=0.03)
-    assert v.numbers["net friction at the knee"] == pytest.approx(0.985 * 0.3, abs=0.02)
-    for ratio, _ in v.numbers["|ΣT⃗|/Σ|T| (free) per μ"].values():
+    assert v.numbers.knee == pytest.approx(0.3, abs=0.03)
+    assert v.numbers.plateau == pytest.approx(0.985 * 0.3, abs=0.02)
+    for ratio, _ in v.numbers.share_free.values():
         assert ratio == pytest.approx(math.hypot(0.98, 0.1))
 
 
@@ -57,7 +57,7 @@ def test_readings_of_c1_and_c4_give_both_sums(fig08_runs):
                   for r, d in fig08_runs if r.value("run.rotations") is False]
     c1, net = claims.check_c1(relabelled), claims.check_net_saturation(relabelled)
     text = readings.reading("C1", c1, net)
-    assert "Σ|T|/ΣN" in text and "|ΣT⃗|/ΣN" in text and f"{net.numbers['μ*']:.3f}" in text
+    assert "Σ|T|/ΣN" in text and "|ΣT⃗|/ΣN" in text and f"{net.numbers.knee:.3f}" in text
     assert "not in these run files" in readings.reading("C1", c1, None)
     c4 = claims.check_c4(relabelled)
     if not c4.holds:
@@ -98,13 +98,12 @@ def test_c9_holds_when_every_choice_gives_a_ratio_above_5(tmp_path):
     runs = wall_slip_runs(tmp_path, {500: field, 700: field})
     v = claims.check_c9(runs)
     assert v.holds, v.numbers
-    assert len(v.numbers["choices where the ratio > 5 at every Ω > 600 rpm"]) == 18
+    assert len(v.numbers.above_at) == 18
     for rpm in (500, 700):
-        lo, hi = v.numbers["ratio per rpm, range over the choices"][rpm]
+        lo, hi = v.numbers.ratio_range[rpm]
         assert lo == pytest.approx(7.5, rel=1e-9) and hi == pytest.approx(7.5, rel=1e-9)
     flat = claims.check_ratio_flat_in_omega(runs)
-    assert flat.holds and flat.numbers[
-        "ratio at the larger Ω / at the smaller, range over the choices"] == pytest.approx((1, 1))
+    assert flat.holds and flat.numbers.growth_range == pytest.approx((1, 1))
 
 
 def test_c9_fails_when_the_slip_brings_some_choice_under_5(tmp_path):
@@ -116,7 +115,7 @@ def test_c9_fails_when_the_slip_brings_some_choice_under_5(tmp_path):
     import synthetic
     field = synthetic.WallSlipField()
     v = claims.check_c9(wall_slip_runs(tmp_path, {500: field, 700: field}))
-    above = v.numbers["choices where the ratio > 5 at every Ω > 600 rpm"]
+    above = v.numbers.above_at
     assert not v.holds
     assert sorted(above) == sorted(m.label for m in cg.ratio_methods()
                                    if m.window == 1.5 or m.gradient == cg.DEPTH)
@@ -128,7 +127,7 @@ def test_a_ratio_that_grows_with_omega_at_every_choice_is_caught(tmp_path):
                                      700: synthetic.WallSlipField(dvx_dx=1.2 * 45.0)})
     v = claims.check_ratio_flat_in_omega(runs)
     assert not v.holds
-    assert v.numbers["ratio at the larger Ω / at the smaller, range over the choices"] == \
+    assert v.numbers.growth_range == \
         pytest.approx((1.2, 1.2), rel=1e-9)
 
 
@@ -141,7 +140,7 @@ def test_a_ratio_that_grows_with_omega_at_some_choices_is_caught(tmp_path):
                                      700: synthetic.WallSlipField(slip=0.0)})
     v = claims.check_ratio_flat_in_omega(runs)
     assert not v.holds
-    growth = v.numbers["ratio at the larger Ω / at the smaller, 95 % interval, per choice"]
+    growth = v.numbers.growth
     for method in cg.ratio_methods():
         ratio, lowest, _ = growth[method.label]
         if method.window == 1.5:

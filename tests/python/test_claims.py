@@ -74,7 +74,7 @@ def runs():
 def explain(verdict):
     lines = [f"{verdict.claim}: {verdict.text}"]
     lines += [f"  {'ok  ' if ok else 'FAIL'} {part}" for part, ok in verdict.parts.items()]
-    lines += [f"  {name} = {value}" for name, value in verdict.numbers.items()]
+    lines += [f"  {name} = {value}" for name, value in claims.rows(verdict.numbers)]
     return "\n".join(lines)
 
 
@@ -104,12 +104,12 @@ def test_net_friction_saturates(runs):
     n = v.numbers
     # "a saturation of the effective friction coefficient" (§4): above μ* the slope is at most
     # 0.3 of the slope below (measured here: about 0.06).
-    assert n["slope above μ*"] <= 0.3 * n["slope below μ*"], explain(v)
+    assert n.slope_above <= 0.3 * n.slope_below, explain(v)
     # "towards a value here around 0.3" (§4): the fitted level at the knee in [0.25, 0.35]
     # (measured here: about 0.265; 0.30 at μ = 0.8).
-    assert 0.25 <= n["net friction at the knee"] <= 0.35, explain(v)
+    assert 0.25 <= n.plateau <= 0.35, explain(v)
     # "around μ* ≈ 0.25" (§4): the knee within 0.25 ± 0.1, as for C1 (measured: about 0.27).
-    assert abs(n["μ*"] - 0.25) <= 0.1, explain(v)
+    assert abs(n.knee - 0.25) <= 0.1, explain(v)
     assert v.holds, explain(v)   # the same statements, as figures/claims.py writes them
 
 
@@ -173,7 +173,7 @@ def test_wall_inertial_number_stays_near_005(runs):
     stays ≈ 0.05 (0.05 × 2^±1) in the first and the last third of its record, within the noise
     of the packings (a bootstrap over them)."""
     v = claims.check_wall_inertial_number(fig03_at(runs["fig03"], 500))
-    assert len(v.numbers["I at y = R (first third, last third), 95 % intervals, per choice"]) == 20, explain(v)
+    assert len(v.numbers.intervals) == 20, explain(v)
     assert v.holds, explain(v)
 
 
@@ -195,8 +195,8 @@ def test_gradient_ratio_does_not_grow_with_omega(runs):
     500 rpm beyond the noise of the 5 packings (a bootstrap over them: every 95 % interval of the
     700/500 ratio reaches 1)."""
     v = claims.check_ratio_flat_in_omega(runs["fig03"])
-    assert v.numbers["rotation rates compared (rpm)"] == (500, 700), explain(v)
-    growth = v.numbers["ratio at the larger Ω / at the smaller, 95 % interval, per choice"]
+    assert v.numbers.rpms == (500, 700), explain(v)
+    growth = v.numbers.growth
     assert len(growth) == 18, explain(v)
     assert v.holds, explain(v)
 

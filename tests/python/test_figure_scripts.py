@@ -7,7 +7,9 @@ import pytest
 
 from conftest import REPO
 
-FIGURES = [f"fig{n:02d}" for n in range(1, 13)] + ["convergence"]
+import catalog
+
+FIGURES = list(catalog.FIGURES)
 
 
 @pytest.fixture(scope="module")
