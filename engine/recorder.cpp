@@ -2,23 +2,17 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace vanedem {
 namespace {
 long long steps_per(double interval, double dt) {
   return std::max<long long>(1, std::llround(interval / dt));
 }
-// The columns of /series (docs/output-format.md), in the order write_row fills them.
-const char* const kColumns[] = {
-    "time", "theta",
-    "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts",
-    "probe_sum_T_all", "probe_sum_N_all", "probe_contacts_all", "probe_sliding_ratio",
-    "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping",
-    "E_elastic_bead", "E_elastic_vane", "E_elastic_disc",
-    "E_friction_bead", "E_friction_vane", "E_friction_disc",
-    "E_damping_bead", "E_damping_vane", "E_damping_disc",
-    "W_vane", "W_disc", "W_gravity", "x_mean", "beads_on_vane", "beads_left"};
-constexpr const char* kKindSuffix[kContactKinds] = {"_bead", "_vane", "_disc"};  // [ContactKind]
+// The per-kind columns, [ContactKind].
+constexpr Column kElastic[kContactKinds] = {Column::E_elastic_bead, Column::E_elastic_vane, Column::E_elastic_disc};
+constexpr Column kFriction[kContactKinds] = {Column::E_friction_bead, Column::E_friction_vane, Column::E_friction_disc};
+constexpr Column kDamping[kContactKinds] = {Column::E_damping_bead, Column::E_damping_vane, Column::E_damping_disc};
 
 void add(ProbeReading& sum, const ProbeReading& r) {
   sum.sum_tangential += r.sum_tangential;
@@ -41,7 +35,7 @@ Recorder::Recorder(const Simulation& sim)
       bins_(static_cast<std::size_t>(sim.params().radial_bins)),
       interval_pp_contacts_(bins_, 0.0),
       interval_pp_sliding_(bins_, 0.0) {
-  for (const char* c : kColumns) series_.columns[c];
+  for (const char* c : kColumnNames) series_.columns[c];
   const std::size_t n = sim.beads().size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   was_left_.assign(n, 0);
@@ -118,8 +112,12 @@ void Recorder::finish(const Simulation& sim) {
 
 void Recorder::write_row(const Simulation& sim) {
   last_row_step_ = sim.steps();
-  // (at(), not []: a misspelt column is an error, not a new column)
-  auto put = [&](const std::string& name, double value) { series_.columns.at(name).push_back(value); };
+  double row[kColumnCount];
+  bool filled[kColumnCount] = {};
+  auto put = [&](Column c, double value) {
+    row[static_cast<int>(c)] = value;
+    filled[static_cast<int>(c)] = true;
+  };
   const double steps = static_cast<double>(interval_steps_);
   const KineticEnergy ke = kinetic_energy(sim);
   const TurningFrame frame = sim.vane().frame(sim.time());
@@ -129,42 +127,46 @@ void Recorder::write_row(const Simulation& sim) {
     x_sum += sim.beads().position[k].dot(frame.radial);
     on_vane += sim.touches_a_vane(k) ? 1 : 0;
   }
-  put("time", sim.time());
-  put("theta", sim.derived().omega * sim.time());
-  put("probe_sum_T", interval_.sum_tangential / steps);
-  put("probe_sum_N", interval_.sum_normal / steps);
-  put("probe_sum_Tx", interval_.sum_tangential_vector.x() / steps);
-  put("probe_sum_Tz", interval_.sum_tangential_vector.z() / steps);
-  put("probe_contacts", static_cast<double>(interval_.contacts) / steps);
-  put("probe_sum_T_all", interval_.sum_tangential_all / steps);
-  put("probe_sum_N_all", interval_.sum_normal_all / steps);
-  put("probe_contacts_all", static_cast<double>(interval_.contacts_all) / steps);
-  put("probe_sliding_ratio", interval_.sliding_ratio_beads > 0
+  put(Column::time, sim.time());
+  put(Column::theta, sim.derived().omega * sim.time());
+  put(Column::probe_sum_T, interval_.sum_tangential / steps);
+  put(Column::probe_sum_N, interval_.sum_normal / steps);
+  put(Column::probe_sum_Tx, interval_.sum_tangential_vector.x() / steps);
+  put(Column::probe_sum_Tz, interval_.sum_tangential_vector.z() / steps);
+  put(Column::probe_contacts, static_cast<double>(interval_.contacts) / steps);
+  put(Column::probe_sum_T_all, interval_.sum_tangential_all / steps);
+  put(Column::probe_sum_N_all, interval_.sum_normal_all / steps);
+  put(Column::probe_contacts_all, static_cast<double>(interval_.contacts_all) / steps);
+  put(Column::probe_sliding_ratio, interval_.sliding_ratio_beads > 0
                                  ? interval_.sum_sliding_ratio / static_cast<double>(interval_.sliding_ratio_beads)
                                  : std::numeric_limits<double>::quiet_NaN());
-  put("E_trans", ke.translational);
-  put("E_rot", ke.rotational);
+  put(Column::E_trans, ke.translational);
+  put(Column::E_rot, ke.rotational);
   double elastic = 0.0, friction = 0.0, damping = 0.0;
   for (int kind = 0; kind < kContactKinds; ++kind) {
     const KindLedger& l = ledger_[kind];
     const double e = sim.tally().kind[kind].elastic, f = l.friction;
     const double d = l.damping_before + l.damping_last_half + l.damping;
-    put(std::string("E_elastic") + kKindSuffix[kind], e);
-    put(std::string("E_friction") + kKindSuffix[kind], f);
-    put(std::string("E_damping") + kKindSuffix[kind], d);
+    put(kElastic[kind], e);
+    put(kFriction[kind], f);
+    put(kDamping[kind], d);
     elastic += e;
     friction += f;
     damping += d;
   }
-  put("E_elastic", elastic);
-  put("E_friction", friction);
-  put("E_damping", damping);
-  put("W_vane", ledger_[kBeadVane].wall_power.value() + ledger_[kBeadVane].wall_work);
-  put("W_disc", ledger_[kBeadDisc].wall_power.value() + ledger_[kBeadDisc].wall_work);
-  put("W_gravity", gravity_work_.value());
-  put("x_mean", x_sum / static_cast<double>(sim.beads().size()));
-  put("beads_on_vane", static_cast<double>(on_vane));
-  put("beads_left", static_cast<double>(beads_left_));
+  put(Column::E_elastic, elastic);
+  put(Column::E_friction, friction);
+  put(Column::E_damping, damping);
+  put(Column::W_vane, ledger_[kBeadVane].wall_power.value() + ledger_[kBeadVane].wall_work);
+  put(Column::W_disc, ledger_[kBeadDisc].wall_power.value() + ledger_[kBeadDisc].wall_work);
+  put(Column::W_gravity, gravity_work_.value());
+  put(Column::x_mean, x_sum / static_cast<double>(sim.beads().size()));
+  put(Column::beads_on_vane, static_cast<double>(on_vane));
+  put(Column::beads_left, static_cast<double>(beads_left_));
+  for (int c = 0; c < kColumnCount; ++c) {
+    if (!filled[c]) throw std::logic_error(std::string("series column ") + kColumnNames[c] + " not written");
+    series_.columns.at(kColumnNames[c]).push_back(row[c]);
+  }
   series_.pp_contacts.insert(series_.pp_contacts.end(), interval_pp_contacts_.begin(),
                              interval_pp_contacts_.end());
   series_.pp_sliding.insert(series_.pp_sliding.end(), interval_pp_sliding_.begin(),

@@ -12,8 +12,33 @@
 
 namespace vanedem {
 
+// The one-dimensional datasets of /series (docs/output-format.md), each named once, here: the
+// enum Column and the names both come from this list.
+#define VANEDEM_SERIES_COLUMNS(X)                                                              \
+  X(time) X(theta)                                                                             \
+  X(probe_sum_T) X(probe_sum_N) X(probe_sum_Tx) X(probe_sum_Tz) X(probe_contacts)              \
+  X(probe_sum_T_all) X(probe_sum_N_all) X(probe_contacts_all) X(probe_sliding_ratio)           \
+  X(E_trans) X(E_rot) X(E_elastic) X(E_friction) X(E_damping)                                  \
+  X(E_elastic_bead) X(E_elastic_vane) X(E_elastic_disc)                                        \
+  X(E_friction_bead) X(E_friction_vane) X(E_friction_disc)                                     \
+  X(E_damping_bead) X(E_damping_vane) X(E_damping_disc)                                        \
+  X(W_vane) X(W_disc) X(W_gravity) X(x_mean) X(beads_on_vane) X(beads_left)
+
+enum class Column : int {
+#define VANEDEM_COLUMN_ENUM(name) name,
+  VANEDEM_SERIES_COLUMNS(VANEDEM_COLUMN_ENUM)
+#undef VANEDEM_COLUMN_ENUM
+  count
+};
+inline constexpr int kColumnCount = static_cast<int>(Column::count);
+inline constexpr const char* kColumnNames[kColumnCount] = {
+#define VANEDEM_COLUMN_NAME(name) #name,
+    VANEDEM_SERIES_COLUMNS(VANEDEM_COLUMN_NAME)
+#undef VANEDEM_COLUMN_NAME
+};
+
 struct Series {
-  // One vector per /series dataset, in the order of the rows.
+  // One vector per /series dataset (kColumnNames), in the order of the rows.
   std::map<std::string, std::vector<double>> columns;
   std::vector<double> pp_contacts, pp_sliding;  // [row][bin], row-major
   std::size_t rows = 0;

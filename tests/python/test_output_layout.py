@@ -12,12 +12,24 @@ import pytest
 REPO = Path(__file__).resolve().parents[2]
 ENGINE = REPO / "build" / "bin" / "vanedem"
 
-SERIES_1D = ["time", "theta", "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts",
-             "probe_sum_T_all", "probe_sum_N_all", "probe_contacts_all", "probe_sliding_ratio",
-             "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping",
-             "E_elastic_bead", "E_elastic_vane", "E_elastic_disc", "E_friction_bead", "E_friction_vane",
-             "E_friction_disc", "E_damping_bead", "E_damping_vane", "E_damping_disc",
-             "W_vane", "W_disc", "W_gravity", "x_mean", "beads_on_vane", "beads_left"]
+
+
+def documented_series(shape: str) -> list[str]:
+    """The /series datasets docs/output-format.md lists with the given shape ("[S]", "[S, B]"):
+    the document is the one list the engine's output is held to."""
+    text = (REPO / "docs" / "output-format.md").read_text()
+    section = text[text.index("## /series"):]
+    section = section[:section.index("\n## ", 1)]
+    names = []
+    for line in section.splitlines():
+        cells = [c.strip() for c in line.strip().strip("|").split("|")]
+        if len(cells) >= 2 and cells[1] == shape:
+            names += [n.strip() for n in cells[0].split(",")]
+    return names
+
+
+SERIES_1D = documented_series("[S]")
+SERIES_BINS = documented_series("[S, B]")
 ROOT_ATTRS = ["contact.kt_resolved", "contact.bn_pair", "contact.bn_wall", "run.dt_resolved",
               "run.contact_time", "particles.mass", "omega", "bead_count", "steps", "end_time",
               "end_reason", "mu_eff_mean", "mu_eff_all_mean", "sliding_ratio_mean", "wall_time", "experiment_file",
@@ -51,8 +63,11 @@ def test_series_datasets_and_shapes(run_file):
     for name in SERIES_1D:
         assert s[name].shape == (rows,), name
         assert s[name].dtype == np.float64, name
-    for name in ["pp_contacts", "pp_sliding"]:
+    assert SERIES_BINS == ["pp_contacts", "pp_sliding"]
+    for name in SERIES_BINS:
         assert s[name].shape == (rows, 4), name
+    # nothing beyond what the document lists
+    assert sorted(s) == sorted(SERIES_1D + SERIES_BINS)
     assert np.all(np.diff(s["time"][:]) > 0)
     omega = 500 * 2 * math.pi / 60
     np.testing.assert_allclose(s["theta"][:], omega * s["time"][:], rtol=1e-12)
