@@ -52,7 +52,6 @@ target_compile_options(vanedem_core PUBLIC -fopenmp-simd)
 if(VANEDEM_OPENMP)
   find_package(OpenMP REQUIRED)
   target_link_libraries(vanedem_core PUBLIC OpenMP::OpenMP_CXX)
-  target_compile_definitions(vanedem_core PUBLIC VANEDEM_OPENMP=1)
 else()
   target_compile_options(vanedem_core PUBLIC -Wno-unknown-pragmas)  # the force loop's, unused
 endif()

@@ -65,13 +65,18 @@ inline double normal_force(const ContactParams& p, double overlap, double overla
   return p.clamp_normal ? std::max(normal, 0.0) : normal;
 }
 
+// The tangential spring dt's force, T = -Kt dt, and its energy, 1/2 Kt |dt|^2: the law's own
+// (contact_force), and those of a spring released or read from a contact's record.
+inline Vec3 spring_force(const ContactParams& p, const Vec3& spring) { return -p.kt * spring; }
+inline double spring_energy(const ContactParams& p, const Vec3& spring) { return 0.5 * p.kt * spring.squaredNorm(); }
+
 inline ContactForce contact_force(const ContactParams& p, const ContactState& c) {
   ContactForce out;
   const Vec3& n = c.normal;
-  const double spring_force = p.kn * c.overlap;
+  const double normal_spring = p.kn * c.overlap;  // N, Kn dn
   const double normal = normal_force(p, c.overlap, c.overlap_rate);
   out.normal = normal;
-  out.damping_force = normal - spring_force;
+  out.damping_force = normal - normal_spring;
   out.damping_power = out.damping_force * c.overlap_rate;
 
   const Vec3 trial = c.spring + c.slip;
@@ -92,7 +97,7 @@ inline ContactForce contact_force(const ContactParams& p, const ContactState& c)
   // (With s_new = scale trial: Kt (1 - scale) (s_old . trial + scale |trial|^2) / 2.)
   out.friction_loss = 0.5 * p.kt * (1.0 - scale) * (c.spring.dot(trial) + scale * trial_len * trial_len);
   out.tangential = out.sliding ? limit : p.kt * trial_len;  // |T| = Kt |spring|
-  out.force = normal * n - p.kt * out.spring;
+  out.force = normal * n + spring_force(p, out.spring);
   out.elastic_energy = 0.5 * p.kn * c.overlap * c.overlap + 0.5 * p.kt * scale * scale * trial_len * trial_len;
   return out;
 }

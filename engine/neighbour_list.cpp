@@ -2,28 +2,13 @@
 
 #include <cmath>
 
+#include "cell_key.hpp"
 #include "threads.hpp"
 
 namespace vanedem {
 namespace {
 
-constexpr std::int64_t kCellOffset = 1 << 20;  // cell indices in [-2^20, 2^20) per axis
 constexpr std::uint64_t kEmpty = ~std::uint64_t{0};
-
-std::uint64_t pack_cell(std::int64_t cx, std::int64_t cy, std::int64_t cz) {
-  return (static_cast<std::uint64_t>(cx + kCellOffset) << 42) |
-         (static_cast<std::uint64_t>(cy + kCellOffset) << 21) |
-         static_cast<std::uint64_t>(cz + kCellOffset);
-}
-
-std::uint64_t hash_key(std::uint64_t k) {  // splitmix64 finaliser
-  k ^= k >> 30;
-  k *= 0xbf58476d1ce4e5b9ULL;
-  k ^= k >> 27;
-  k *= 0x94d049bb133111ebULL;
-  k ^= k >> 31;
-  return k;
-}
 
 // The two largest of a set of squared displacements (m^2), and the sum of their square roots.
 struct TwoLargest {
@@ -89,7 +74,7 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time, doub
 }
 
 std::size_t NeighbourList::slot(std::uint64_t key) const {
-  std::size_t h = hash_key(key) & mask_;
+  std::size_t h = mix64(key) & mask_;
   while (table_[h].key != kEmpty && table_[h].key != key) h = (h + 1) & mask_;
   return h;
 }
@@ -121,7 +106,7 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   bead_slot_.resize(n);
   cells_in_order_.clear();
   for (int k = 0; k < n; ++k) {
-    const std::uint64_t key = pack_cell(cell_[k][0], cell_[k][1], cell_[k][2]);
+    const std::uint64_t key = cell_key(cell_[k][0], cell_[k][1], cell_[k][2]);
     const std::size_t h = slot(key);
     if (table_[h].key == kEmpty) cells_in_order_.push_back(h);
     table_[h].key = key;
@@ -149,8 +134,8 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
   //    taken in the order of their first bead, not in the table's: vanedem's packings number the
   //    beads in spatial (Z-) order, so that the cells visited one after the other are near each
   //    other, and so are their beads in memory. (In the table's order, which a hash makes random, every
-  //    cell's beads and its neighbours' were cache misses: at 150 000 beads the build took 30 %
-  //    of the time, against 7 % at 1500.) Every candidate is written, and counted only if within
+  //    cell's beads and its neighbours' were cache misses, which grow with the number of beads;
+  //    docs/performance.md.) Every candidate is written, and counted only if within
   //    the cutoff: no branch on it (about one candidate in six is listed, in no order a branch
   //    predictor can follow). Room for all of a cell's candidates is made before they are tried.
   const double cut2 = cutoff_ * cutoff_;
@@ -168,7 +153,7 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
       int shell_start[13], shell_end[13], shell_cells = 0;
       std::size_t candidates = static_cast<std::size_t>(e0 - s0) * (e0 - s0 - 1) / 2;
       for (const auto& d : kHalfShell) {
-        const Cell& other = table_[slot(pack_cell(c[0] + d[0], c[1] + d[1], c[2] + d[2]))];
+        const Cell& other = table_[slot(cell_key(c[0] + d[0], c[1] + d[1], c[2] + d[2]))];
         if (other.key == kEmpty) continue;
         shell_start[shell_cells] = other.start;
         shell_end[shell_cells] = other.start + other.count;

@@ -4,9 +4,10 @@
 // step grows linearly with the number of beads. Each pair carries its contact history (the
 // tangential spring, ...) from one build to the next. The history is kept apart from the pairs:
 // the force loop tests every listed pair at every step and needs only its two beads and whether
-// it touched (12 bytes a pair), the history only for the few that touch. The flag is an int32, not a char: a store through a char may alias anything, and
-// the compiler then reloads everything else in the force loop after it (the bench run took 1.86 s
-// with a char flag, 1.38 s with an int32).
+// it touched (12 bytes a pair), the history only for the few that touch. The flag is an int32,
+// not a char: a store through a char may alias anything, and the compiler then reloads
+// everything else in the force loop after it (docs/performance.md, "Measurements behind the
+// code's choices").
 #include <algorithm>
 #include <array>
 #include <cstdint>
@@ -71,7 +72,7 @@ class NeighbourList {
   std::vector<Vec3> built_at_;
   // hashed cell grid: an open-addressing table of the occupied cells, each with its beads
   struct Cell {
-    std::uint64_t key;  // pack_cell of its indices, or empty
+    std::uint64_t key;  // cell_key of its indices (cell_key.hpp), or empty
     int start, count;   // its beads: members_[start .. start + count)
   };
   std::vector<std::array<std::int64_t, 3>> cell_;  // [bead]: its cell's indices

@@ -9,22 +9,21 @@
 #include <unordered_map>
 #include <vector>
 
+#include "cell_key.hpp"
 #include "errors.hpp"
 
 namespace vanedem {
 namespace {
 
-// xoshiro256** (Blackman and Vigna), seeded by splitmix64: portable and identical everywhere,
-// unlike the distributions of <random>.
+// The engine's one random number generator: xoshiro256** (Blackman and Vigna), seeded by
+// splitmix64 (cell_key.hpp's mix64): portable and identical everywhere, unlike the distributions
+// of <random>.
 class Rng {
  public:
   explicit Rng(std::uint64_t seed) {
     for (auto& s : s_) {
-      seed += 0x9e3779b97f4a7c15ULL;
-      std::uint64_t z = seed;
-      z = (z ^ (z >> 30)) * 0xbf58476d1ce4e5b9ULL;
-      z = (z ^ (z >> 27)) * 0x94d049bb133111ebULL;
-      s = z ^ (z >> 31);
+      seed += 0x9e3779b97f4a7c15ULL;  // splitmix64's increment
+      s = mix64(seed);
     }
   }
   double uniform() {  // [0, 1)
@@ -46,8 +45,8 @@ class Rng {
 // A grid of cells of side 2R holding bead indices, to find overlaps in O(1). Each cell's beads
 // are a list in the order they were added (find_near visits them in that order, which the
 // relaxation's result depends on). The cells are a dense array when the beads are known to lie
-// in a box of not too many cells (the random packing: an array index instead of a hash lookup;
-// a 150 000-bead run started after 18 s, now after 6 s), else a hash map from the cell to its
+// in a box of not too many cells (the random packing: an array index instead of a hash lookup,
+// docs/performance.md), else a hash map from the cell to its
 // list (a bead file, whose beads may lie anywhere). Both give the same cells, so the same order.
 class OverlapGrid {
  public:
@@ -93,7 +92,7 @@ class OverlapGrid {
     if (s < 0) {
       if (dense_) throw std::logic_error("OverlapGrid: a bead outside the grid's box");
       s = static_cast<long>(head_.size());
-      slot_of_[key(c[0], c[1], c[2])] = s;
+      slot_of_[cell_key(c[0], c[1], c[2])] = s;
       head_.push_back(-1);
       tail_.push_back(-1);
     }
@@ -114,13 +113,9 @@ class OverlapGrid {
     };
     return {index(x.x()), index(x.y()), index(x.z())};
   }
-  static std::uint64_t key(std::int64_t a, std::int64_t b, std::int64_t c) {
-    return (static_cast<std::uint64_t>(a & 0x1fffff) << 42) |
-           (static_cast<std::uint64_t>(b & 0x1fffff) << 21) | static_cast<std::uint64_t>(c & 0x1fffff);
-  }
   long find_slot(std::int64_t a, std::int64_t b, std::int64_t c) const {  // the cell's list, or -1
     if (!dense_) {
-      const auto it = slot_of_.find(key(a, b, c));
+      const auto it = slot_of_.find(cell_key(a, b, c));
       return it == slot_of_.end() ? -1 : it->second;
     }
     a -= low_[0];

@@ -63,16 +63,23 @@ double contact_duration(double m_eff, double kn, double bn) {
   return M_PI / std::sqrt(kn / m_eff - gamma * gamma);
 }
 
+double tangential_stiffness(double kn, double poisson) {
+  return 2.0 * (1.0 - poisson) / (2.0 - poisson) * kn;
+}
+
 Derived derive(const Params& p) {
   Derived d{};
   d.mass = 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius * p.density;
   d.inertia = 0.4 * d.mass * p.radius * p.radius;
-  d.kt = p.kt > 0.0 ? p.kt : 2.0 * (1.0 - p.poisson) / (2.0 - p.poisson) * p.kn;
+  d.kt = p.kt > 0.0 ? p.kt : tangential_stiffness(p.kn, p.poisson);
   d.bn_pair = normal_damping(0.5 * d.mass, p.kn, p.restitution);
   d.bn_wall = normal_damping(d.mass, p.kn, p.restitution);
   d.contact_time = contact_duration(0.5 * d.mass, p.kn, d.bn_pair);
   d.dt = p.dt > 0.0 ? p.dt : p.dt_fraction * d.contact_time;
   d.omega = p.rpm * 2.0 * M_PI / 60.0;
+  d.pair_law = {p.kn, d.kt, d.bn_pair, p.mu_bead, p.clamp_normal};
+  d.wall_law = {p.kn, d.kt, d.bn_wall, p.mu_wall, p.clamp_normal};
+  d.disc_law = {p.kn, d.kt, d.bn_wall, p.mu_disc, p.clamp_normal};
   return d;
 }
 

@@ -6,6 +6,8 @@
 #include <variant>
 #include <vector>
 
+#include "contact_law.hpp"
+
 namespace vanedem {
 
 struct Params {
@@ -68,7 +70,8 @@ struct ParamKey {
 const std::vector<ParamKey>& param_keys();
 const ParamKey* find_param_key(const std::string& name);
 
-// Quantities derived from the parameters (SPEC §3).
+// Quantities derived from the parameters (SPEC §3), all here (derive, params.cpp): nothing else
+// derives a physical quantity from Params.
 struct Derived {
   double mass;           // kg
   double inertia;        // kg m^2, 2/5 m R^2
@@ -78,7 +81,12 @@ struct Derived {
   double contact_time;   // s, bead-bead contact duration of the damped spring
   double dt;             // s
   double omega;          // rad/s
+  // The contact law's parameters (contact_law.hpp) of each kind of contact: Kn, Kt, bn and the
+  // friction of the pair (mu' bead-bead, mu bead-vane, the disc's bead-disc)
+  ContactParams pair_law, wall_law, disc_law;
 };
+// Kt from Kn and Poisson's ratio nu when not given: 2(1 - nu)/(2 - nu) Kn (SPEC §3).
+double tangential_stiffness(double kn, double poisson);
 // Normal damping giving restitution e for effective mass m_eff: 2 sqrt(m_eff kn) |ln e| / sqrt(pi^2 + ln^2 e).
 double normal_damping(double m_eff, double kn, double restitution);
 // Duration of a collision of the linear spring-dashpot: pi / (sqrt(kn/m_eff - (bn/2m_eff)^2)).

@@ -11,9 +11,9 @@
 
 namespace vanedem {
 namespace {
-constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (fastest of 0.3-1.0 R on the paper run)
-// Overlap, in bead radii, that stops a run as blown up. Not 5 %: the paper's own run reaches
-// 7.7 % when the vane first meets the beads at rest (a single bead hit at the box's far edge,
+constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (a speed setting: docs/performance.md)
+// Overlap, in bead radii, that stops a run as blown up. Not 5 %: the paper's own run goes past
+// 5 % (its max_overlap attribute) when the vane first meets the beads at rest (a single bead hit at the box's far edge,
 // 4.9 m/s, already compresses 0.57 v sqrt(m/Kn) = 4.8 % of R). An unstable step grows the
 // overlap without bound, so 25 % separates the two.
 constexpr double kBlowUpOverlap = 0.25;
@@ -47,9 +47,9 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
   if (!p_.rotations)
     for (auto& w : beads_.spin) w.setZero();
   predicted_velocity_ = beads_.velocity;
-  pair_law_ = {p_.kn, d_.kt, d_.bn_pair, p_.mu_bead, p_.clamp_normal};
-  wall_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_wall, p_.clamp_normal};
-  disc_law_ = {p_.kn, d_.kt, d_.bn_wall, p_.mu_disc, p_.clamp_normal};
+  pair_law_ = d_.pair_law;
+  wall_law_ = d_.wall_law;
+  disc_law_ = d_.disc_law;
   tally_.pp_contacts.assign(p_.radial_bins, 0);
   tally_.pp_sliding.assign(p_.radial_bins, 0);
   on_vane_.resize(vane_.count);
@@ -317,7 +317,7 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     const double normal_at_onset = normal_force(pair_law_, 0.0, rate_at_onset);
     const double in_contact = part.onset_times[o];
     const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_onset * n),
-                                                 Vec3(normal * n - d_.kt * now.spring), h);
+                                                 Vec3(normal * n + spring_force(pair_law_, now.spring)), h);
     const Vec3 angular = -R * n.cross(impulse);
     part.impulses.push_back({i, impulse, angular});
     part.impulses.push_back({j, -impulse, angular});
@@ -349,7 +349,7 @@ void Simulation::release_pair(int q, ThreadPart& part) {
   const Vec3 n = d_before * (1.0 / r_before);
   const double overlap_before = 2.0 * R - r_before, gap = std::sqrt(d.squaredNorm()) - 2.0 * R;
   const double in_contact = overlap_before > 0.0 ? dt * overlap_before / (overlap_before + gap) : 0.0;
-  const Vec3 tangential_before = -d_.kt * before.spring;
+  const Vec3 tangential_before = spring_force(pair_law_, before.spring);
   const double normal_before = pair_law_.kn * std::max(overlap_before, 0.0) + before.damping_force;
   const double damping_power_before = before.damping_force * -dv_before.dot(n);
   const double rate_at_release = -dv.dot(n);
@@ -364,7 +364,7 @@ void Simulation::release_pair(int q, ThreadPart& part) {
   energy.damping += partial_step_correction(in_contact, normal_at_release * rate_at_release, damping_power_before, h);
   const Vec3 u = dv - R * (beads_.spin[i] + beads_.spin[j]).cross(n);
   const Vec3 slip_rate = u - u.dot(n) * n;
-  energy.friction += 0.5 * d_.kt * before.spring.squaredNorm() - 0.5 * in_contact * tangential_before.dot(slip_rate);
+  energy.friction += spring_energy(pair_law_, before.spring) - 0.5 * in_contact * tangential_before.dot(slip_rate);
   before = PairHistory{};
   neighbours_.touching()[q] = 0;
 }
@@ -438,7 +438,7 @@ void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const C
   // wait for them to reach the cache)
   const Vec3 spring = plane.frame.to_local(c.spring);
   wc.spring = spring;
-  wc.tangential_force = -law.kt * spring;  // T = -Kt spring (contact_law.hpp)
+  wc.tangential_force = spring_force(law, spring);
 }
 
 // The partial step of a wall contact that began in this step (partial_step.hpp): at the instant
@@ -472,7 +472,7 @@ void Simulation::release_wall(int k, const WallPlane& plane_before, const Contac
   const double rate_before = -(2.0 * v - predicted_velocity_[k] - wall_before).dot(n);  // at the last evaluation
   const Vec3 x_mid = x_before + h * v;
   const Vec3 wall_velocity = vane_.velocity_at(x_mid - (x_mid.dot(n) - plane_before.offset) * n);
-  const Vec3 tangential_before = plane_before.frame.to_lab(-law.kt * wc.spring);
+  const Vec3 tangential_before = plane_before.frame.to_lab(spring_force(law, wc.spring));
   const Vec3 force_before = wc.normal * n + tangential_before;
   const Vec3 u = v - R * beads_.spin[k].cross(n) - wall_velocity;
   const double rate = -u.dot(n);
@@ -487,7 +487,7 @@ void Simulation::release_wall(int k, const WallPlane& plane_before, const Contac
   energy.damping += partial_step_correction(in_contact, power_at_release, wc.damping_power, h);
   energy.wall_work += impulse.dot(wall_velocity);
   const Vec3 tangential_at_release = natural ? Vec3::Zero() : tangential_before;
-  energy.friction += 0.5 * law.kt * wc.spring.squaredNorm() -
+  energy.friction += spring_energy(law, wc.spring) -
                      0.5 * in_contact * (tangential_before + tangential_at_release).dot(slip_rate);
   if (!natural) {  // the normal spring, cut at the edge
     const double overlap = std::max(0.0, R - distance_before + in_contact * rate);

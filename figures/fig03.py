@@ -31,7 +31,7 @@ def main():
     fig, ax = plt.subplots()
     plot_layers(ax, h["theta"][0], h["I"], r"inertial number $I$")
     ax.axhline(0.01, color="0.5", linestyle=":", linewidth=0.8, label="I = 0.01 (paper)")
-    ax.set_title(f"x = 33 R, μ = {p['contact.mu_wall']:g}, μ' = {p['contact.mu_bead']:g}, "
+    ax.set_title(f"x = {cg.SLAB_X:g} R, μ = {p['contact.mu_wall']:g}, μ' = {p['contact.mu_bead']:g}, "
                  f"Ω = {p['vane.rpm']:g} rpm; mean of {len(runs)} packings")
     ax.legend(loc="best")
     style.save(fig, "fig03")

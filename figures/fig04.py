@@ -31,7 +31,7 @@ def main():
     ax_ratio.set_ylabel(r"$(\partial V_x/\partial x) / (\partial V_x/\partial y)$")
     ax_ratio.set_title("(c) traction / shear rate, layers y = R … 7 R")
     ax_ratio.legend(loc="best")
-    fig.suptitle(f"slab x = 33 R, mean of {len(runs) // len(rpms)} packings", fontsize=9)
+    fig.suptitle(f"slab x = {cg.SLAB_X:g} R, mean of {len(runs) // len(rpms)} packings", fontsize=9)
     style.save(fig, "fig04")
 
 

@@ -23,7 +23,7 @@ def main():
     p = runs[0][1]
     ax.set_xlabel("time t (ms)")
     ax.set_ylabel(r"effective friction $\mu_\mathrm{eff}(t) = \Sigma |T| / \Sigma N$")
-    ax.set_title(f"probe x = 50 R, 1 ms blocks; μ' = {p['contact.mu_bead']:g}, "
+    ax.set_title(f"probe x = {p['probe.x_center'] / p.radius:g} R, 1 ms blocks; μ' = {p['contact.mu_bead']:g}, "
                  f"Ω = {p['vane.rpm']:g} rpm; faint: probe under a quarter full", fontsize=8)
     ax.set_ylim(0, 0.65)
     ax.legend(loc="upper right", title="relative to the mean (fast: about a 5 ms moving mean)",

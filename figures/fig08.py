@@ -64,7 +64,8 @@ def main():
     ax.set_xlabel("bead/vane friction μ")
     ax.set_ylabel(r"mean friction at the vane, $\Sigma_t \Sigma |T| \,/\, \Sigma_t \Sigma N$ "
                   r"or $|\Sigma_t \Sigma \vec T| \,/\, \Sigma_t \Sigma N$")
-    ax.set_title(f"μ' = {p['contact.mu_bead']:g}, Ω = {p['vane.rpm']:g} rpm, probe x = 50 R")
+    ax.set_title(f"μ' = {p['contact.mu_bead']:g}, Ω = {p['vane.rpm']:g} rpm, "
+                 f"probe x = {p['probe.x_center'] / p.radius:g} R")
     ax.set_xlim(0, top)
     ax.set_ylim(0, None)
     handles, labels = ax.get_legend_handles_labels()
