@@ -17,6 +17,7 @@
 #include "errors.hpp"
 #include "h5_writer.hpp"
 #include "lammps_files.hpp"
+#include "layer.hpp"
 #include "parameter_attributes.hpp"
 #include "probe.hpp"
 #include "vane.hpp"
@@ -383,6 +384,7 @@ void import_lammps(const std::string& dir_name, const std::string& output) {
     if (count > 0 && previous >= 0) {
       const double steps = static_cast<double>(step - previous);
       total.T += steps * w * mean.T, total.N += steps * w * mean.N;
+      total.Tx += steps * w * mean.Tx, total.Tz += steps * w * mean.Tz;
       total.T_all += steps * w * mean.T_all, total.N_all += steps * w * mean.N_all;
       total.rs += steps * w * mean.rs, total.rs_beads += steps * w * mean.rs_beads;
     }
@@ -432,6 +434,7 @@ void import_lammps(const std::string& dir_name, const std::string& output) {
   h5.attribute("end_reason", end_reason);
   h5.attribute("mu_eff_mean", total.N > 0 ? total.T / total.N : kNaN);
   h5.attribute("mu_eff_all_mean", total.N_all > 0 ? total.T_all / total.N_all : kNaN);
+  h5.attribute("net_friction_mean", total.N > 0 ? std::hypot(total.Tx, total.Tz) / total.N : kNaN);
   h5.attribute("sliding_ratio_mean", total.rs_beads > 0 ? total.rs / total.rs_beads : kNaN);
   h5.attribute("wall_time", log.loop_time);
   if (log.builds >= 0) h5.attribute("neighbour_builds", log.builds);
@@ -521,14 +524,17 @@ void import_lammps(const std::string& dir_name, const std::string& output) {
     const std::size_t k = time.size();
     std::vector<std::int64_t> id(n);
     std::vector<double> init;
+    std::vector<std::int64_t> layer(n);
     for (std::size_t b = 0; b < n; ++b) {
       id[b] = static_cast<std::int64_t>(b);
+      layer[b] = layer_index(initial[b][1], p.radius);
       for (int a = 0; a < 3; ++a) init.push_back(initial[b][a]);  // t = 0: the vane frame is the lab frame
     }
     h5.group("/snapshots");
     h5.dataset("/snapshots/time", time, {k});
     h5.dataset("/snapshots/id", id, {n});
     h5.dataset("/snapshots/initial_position", init, {n, 3});
+    h5.dataset("/snapshots/initial_layer", layer, {n});
     h5.dataset("/snapshots/position", position, {k, n, 3});
     h5.dataset("/snapshots/velocity", velocity, {k, n, 3});
     h5.dataset("/snapshots/spin", spin, {k, n, 3});

@@ -205,6 +205,12 @@ double Recorder::mu_eff_all_mean() const {
                                      : std::numeric_limits<double>::quiet_NaN();
 }
 
+double Recorder::net_friction_mean() const {
+  const Vec3& t = total_.sum_tangential_vector;  // in the vane's plane: its x and z components
+  return total_.sum_normal > 0.0 ? std::hypot(t.x(), t.z()) / total_.sum_normal
+                                 : std::numeric_limits<double>::quiet_NaN();
+}
+
 double Recorder::sliding_ratio_mean() const {
   return total_.sliding_ratio_beads > 0 ? total_.sum_sliding_ratio / static_cast<double>(total_.sliding_ratio_beads)
                                         : std::numeric_limits<double>::quiet_NaN();

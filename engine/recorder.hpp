@@ -72,6 +72,7 @@ class Recorder {
   const Exits& exits() const { return exits_; }
   double mu_eff_mean() const;         // sum_steps sum|T| / sum_steps sum N, pressing contacts (SPEC §4)
   double mu_eff_all_mean() const;     // the same over every contact in the probe
+  double net_friction_mean() const;   // |sum_steps sum T| / sum_steps sum N, pressing contacts
   double sliding_ratio_mean() const;  // mean over (step, bead) pairs in the probe
   long long beads_left() const { return beads_left_; }
 

@@ -11,6 +11,7 @@
 
 #include "errors.hpp"
 #include "h5_writer.hpp"
+#include "layer.hpp"
 #include "packing.hpp"
 #include "parameter_attributes.hpp"
 #include "recorder.hpp"
@@ -66,6 +67,7 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   h5.attribute("end_reason", end_reason);
   h5.attribute("mu_eff_mean", rec.mu_eff_mean());
   h5.attribute("mu_eff_all_mean", rec.mu_eff_all_mean());
+  h5.attribute("net_friction_mean", rec.net_friction_mean());
   h5.attribute("sliding_ratio_mean", rec.sliding_ratio_mean());
   h5.attribute("max_overlap", sim.max_overlap());
   h5.attribute("neighbour_builds", sim.neighbours().builds());
@@ -102,13 +104,16 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
     h5.group("/snapshots");
     h5.dataset("/snapshots/time", snap.time, {k});
     std::vector<std::int64_t> id(n);
+    std::vector<std::int64_t> layer(n);
     std::vector<double> initial;
     for (std::size_t b = 0; b < n; ++b) {
       id[b] = static_cast<std::int64_t>(b);
+      layer[b] = layer_index(snap.initial_position[b].y(), sim.params().radius);
       for (int a = 0; a < 3; ++a) initial.push_back(snap.initial_position[b][a]);
     }
     h5.dataset("/snapshots/id", id, {n});
     h5.dataset("/snapshots/initial_position", initial, {n, 3});
+    h5.dataset("/snapshots/initial_layer", layer, {n});
     h5.dataset("/snapshots/position", snap.position, {k, n, 3});
     h5.dataset("/snapshots/velocity", snap.velocity, {k, n, 3});
     h5.dataset("/snapshots/spin", snap.spin, {k, n, 3});

@@ -147,19 +147,9 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
   line(out, "mu_eff_mean", number_or_missing(h5, "mu_eff_mean"), "", "(Σ|T| / ΣN in the probe, pressing contacts)");
   if (h5.number("mu_eff_all_mean"))
     line(out, "mu_eff_all_mean", number_or_missing(h5, "mu_eff_all_mean"), "", "(the same over all its contacts)");
-  if (h5.has_object("/series/probe_sum_Tx")) {  // the net friction |Σ_t ΣT| / Σ_t ΣN, from the series
-    const auto t = h5.read("/series/time");
-    const auto tx = h5.read("/series/probe_sum_Tx"), tz = h5.read("/series/probe_sum_Tz"),
-               n = h5.read("/series/probe_sum_N");
-    const double dt = h5.number("run.dt_resolved").value_or(0.0);
-    double sx = 0, sz = 0, sn = 0;
-    for (std::size_t r = 0; r < t.size() && dt > 0; ++r) {
-      const double w = r == 0 ? 1.0 : std::round((t[r] - t[r - 1]) / dt);  // steps in the row's interval
-      sx += w * tx[r], sz += w * tz[r], sn += w * n[r];
-    }
-    line(out, "net_friction_mean", sn > 0 ? fmt(std::hypot(sx, sz) / sn) : kMissing, "",
+  if (h5.number("net_friction_mean"))
+    line(out, "net_friction_mean", number_or_missing(h5, "net_friction_mean"), "",
          "(|ΣT| / ΣN in the probe, the vector sum)");
-  }
   line(out, "sliding_ratio_mean", number_or_missing(h5, "sliding_ratio_mean"), "", "(mean Rs in the probe)");
   if (h5.has_object("/snapshots/time"))
     line(out, "snapshots", std::to_string(h5.shape("/snapshots/time").at(0)));

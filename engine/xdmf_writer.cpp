@@ -11,6 +11,7 @@
 
 #include "errors.hpp"
 #include "h5_reader.hpp"
+#include "layer.hpp"
 
 namespace vanedem {
 namespace fs = std::filesystem;
@@ -186,8 +187,8 @@ XdmfRun read_xdmf_run(const std::string& h5_path) {
   run.layer.resize(run.beads);
   run.z_layer.resize(run.beads);
   for (std::size_t b = 0; b < run.beads; ++b) {
-    run.layer[b] = static_cast<long long>(std::floor(initial[3 * b + 1] / (2 * run.radius)));
-    run.z_layer[b] = static_cast<long long>(std::floor(initial[3 * b + 2] / (2 * run.radius)));
+    run.layer[b] = layer_index(initial[3 * b + 1], run.radius);
+    run.z_layer[b] = layer_index(initial[3 * b + 2], run.radius);
   }
   return run;
 }

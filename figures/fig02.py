@@ -14,7 +14,7 @@ ANGLES = (0.0, 0.5, 1.0, 1.5)   # rad
 def main():
     [(run, data)] = vd.figure_runs("fig02")
     s, R, omega = data.snapshots, data.radius, data.omega
-    layer = vd.layer_index(s["initial_position"][:, 1], R)
+    layer = s["initial_layer"]
     fig, axes = plt.subplots(len(ANGLES), 1, figsize=(8, 9), layout="constrained")
     for ax, angle in zip(axes, ANGLES):
         k = data.snapshot_index(angle / omega)

@@ -22,7 +22,7 @@ def frames(data):
     """Per snapshot: the beads still on the vane (x/R, y/R), their layers, the title, and the
     limits of the view: x only grows (the flow spreads), y only shrinks (it thins)."""
     s, R, omega = data.snapshots, data.radius, data.omega
-    layer = vd.layer_index(s["initial_position"][:, 1], R)
+    layer = s["initial_layer"]
     out = []
     for k, t in enumerate(s["time"]):
         keep = s["left_vane"][k] == 0
@@ -41,7 +41,7 @@ def frames(data):
 
 def animate(data, out: Path, fps: float) -> None:
     s, R = data.snapshots, data.radius
-    layer_max = int(vd.layer_index(s["initial_position"][:, 1], R).max())
+    layer_max = int(s["initial_layer"].max())
     all_frames = frames(data)
 
     fig, ax = plt.subplots(figsize=(10, 3.4), dpi=90)

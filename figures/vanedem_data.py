@@ -126,18 +126,20 @@ def mu_eff(sum_T, sum_N, weights=None) -> float:
 
 
 def row_steps(run: RunData) -> np.ndarray:
-    """Number of time steps each series row averages over: 0 for the row at t = 0, then
-    round(Δt / dt) (the same for every row but possibly the last, partial one)."""
+    """Number of samples (time steps) each series row averages over: 1 for the row at t = 0 (the
+    state at t = 0, which the engine's run means count too), then round(Δt / dt) (the same for
+    every row but possibly the last, partial one). With these weights the rows' sums are the
+    engine's run sums (test_output_layout checks it against mu_eff_mean, net_friction_mean)."""
     time = np.asarray(run.series["time"], dtype=float)
-    steps = np.zeros(time.shape)
+    steps = np.ones(time.shape)
     steps[1:] = np.rint(np.diff(time) / float(run.attrs["run.dt_resolved"]))
     return steps
 
 
 def run_mu_eff(run: RunData) -> float:
-    """Mean effective friction of a run, Σ_t Σ|T| / Σ_t ΣN (SPEC Eq. 7), from the series: the
-    interval means weighted by the steps of their rows (the engine's mu_eff_mean)."""
-    return mu_eff(run.series["probe_sum_T"], run.series["probe_sum_N"], row_steps(run))
+    """Mean effective friction of a run, Σ_t Σ|T| / Σ_t ΣN (SPEC Eq. 7): the engine's
+    mu_eff_mean."""
+    return float(run.attrs["mu_eff_mean"])
 
 
 # The vector sum of the tangential forces (docs/output-format.md): its vane-frame components.
@@ -151,16 +153,18 @@ class MissingSeries(KeyError):
         return str(self.args[0])
 
 
-def has_net_friction(run: RunData) -> bool:
-    """True when the run file holds the vector sum of T (engines from 12 December on)."""
-    return all(k in run.series for k in NET_FRICTION_KEYS)
+def has_net_friction(run: RunData, run_mean: bool = True) -> bool:
+    """True when the run file holds the vector sum of T (engines from 12 December on) and, with
+    run_mean, its run mean net_friction_mean (engines from issue 14 on)."""
+    return (all(k in run.series for k in NET_FRICTION_KEYS)
+            and (not run_mean or "net_friction_mean" in run.attrs))
 
 
-def _require_net_friction(run: RunData) -> None:
-    if not has_net_friction(run):
+def _require_net_friction(run: RunData, run_mean: bool = True) -> None:
+    if not has_net_friction(run, run_mean):
         raise MissingSeries(
-            f"{run.path}: no /series/probe_sum_Tx and probe_sum_Tz (the vector sum of the "
-            "tangential forces): the run was made by an engine older than that output; "
+            f"{run.path}: no /series/probe_sum_Tx and probe_sum_Tz or no net_friction_mean (the "
+            "vector sum of the tangential forces): the run was made by an engine older than that output; "
             "`make figures` (or `make <figure>`) remakes it")
 
 
@@ -178,11 +182,10 @@ def net_friction(sum_Tx, sum_Tz, sum_N, weights=None) -> float:
 
 
 def run_net_friction(run: RunData) -> float:
-    """Net friction of a run, |Σ_t ΣT⃗| / Σ_t ΣN over the probe's bead-vane contacts, weighted
-    like run_mu_eff. Raises MissingSeries for a run file without the vector sum."""
+    """Net friction of a run, |Σ_t ΣT⃗| / Σ_t ΣN over the probe's pressing bead-vane contacts:
+    the engine's net_friction_mean. Raises MissingSeries for a run file without it."""
     _require_net_friction(run)
-    s = run.series
-    return net_friction(s["probe_sum_Tx"], s["probe_sum_Tz"], s["probe_sum_N"], row_steps(run))
+    return float(run.attrs["net_friction_mean"])
 
 
 def _blocks(values, block: int, weights=None):
@@ -220,7 +223,7 @@ def mu_eff_series(run: RunData, block: int = 10, min_share: float = 0.25):
 def net_friction_series(run: RunData, block: int = 10, min_share: float = 0.25):
     """Net friction |ΣT⃗|/ΣN(t) in the blocks of mu_eff_series (the vector sum over the block's
     rows), with the same populated mask. Raises MissingSeries without the vector sum."""
-    _require_net_friction(run)
+    _require_net_friction(run, run_mean=False)
     s = run.series
     w = row_steps(run)
     n = len(s["time"]) // block * block
@@ -250,28 +253,14 @@ def relative_fluctuation(mu, populated) -> tuple[float, float, float]:
 
 # ------------------------------------------------------------------ sliding and spin (Eq. 8)
 
-def contact_slip_velocity(vx, wz, omega, radius):
-    """Radial velocity of the contact point relative to the vane, ẋ + R ω'_z, ω'_z = ω_z − Ω
-    (the paper's ẋ − Rθ̇, docs/output-format.md)."""
-    return vx + radius * (wz - omega)
-
-
 def spin_velocity(wz, omega, radius):
     """The paper's Rθ̇ = −R ω'_z: equal to ẋ when the bead rolls without sliding."""
     return -radius * (wz - omega)
 
 
-def sliding_ratio(vx, wz, omega, radius, min_speed: float = 1e-3) -> float:
-    """Rs = mean |ẋ − Rθ̇| / |ẋ| over beads with |ẋ| >= min_speed (Eq. 8); NaN if none."""
-    vx = np.asarray(vx, dtype=float)
-    keep = np.abs(vx) >= min_speed
-    if not keep.any():
-        return float("nan")
-    slip = contact_slip_velocity(vx[keep], np.asarray(wz, dtype=float)[keep], omega, radius)
-    return float(np.mean(np.abs(slip) / np.abs(vx[keep])))
-
-
 def run_sliding_ratio(run: RunData) -> float:
+    """Mean sliding ratio of a run (Eq. 8, over the (step, bead) pairs in the probe): the
+    engine's sliding_ratio_mean."""
     return float(run.attrs["sliding_ratio_mean"])
 
 

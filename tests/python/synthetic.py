@@ -93,6 +93,9 @@ def write_run(path, overrides: dict, beads: int = 200, end_time: float = 0.12, s
         f.attrs["end_time"] = end_time
         f.attrs["end_reason"] = "duration"
         f.attrs["mu_eff_mean"] = float(sum_T.sum() / sum_N.sum())
+        if net_friction:
+            f.attrs["net_friction_mean"] = float(np.hypot(series["probe_sum_Tx"].sum(),
+                                                          series["probe_sum_Tz"].sum()) / sum_N.sum())
         f.attrs["sliding_ratio_mean"] = rs
         f.attrs["engine_version"] = "synthetic"
         f.attrs["source_revision"] = "none"
@@ -131,6 +134,7 @@ def _write_snapshots(f, p, rng, beads, end_time, omega, lam, rs, free):
     g["time"] = times
     g["id"] = np.arange(beads, dtype=np.int64)
     g["initial_position"] = position[0]
+    g["initial_layer"] = np.floor(position[0][:, 1] / (2 * R)).astype(np.int64)   # as the engine
     g["position"] = position
     g["velocity"] = velocity
     g["spin"] = spin

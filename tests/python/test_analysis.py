@@ -18,15 +18,12 @@ def test_mu_eff_is_force_weighted():
     assert math.isnan(vd.mu_eff([0.0], [0.0]))
 
 
-def test_sliding_ratio_of_hand_made_beads():
-    # Rs = mean |ẋ − Rθ̇| / |ẋ| with Rθ̇ = −R(ω_z − Ω) (SPEC §4, Eq. 8)
-    vx = np.array([1.0, 2.0, 0.5, 0.0005])
-    rolling = OMEGA - vx[0] / R          # Rθ̇ = ẋ: rolls without sliding, Rs = 0
-    half = OMEGA - 0.5 * vx[1] / R       # Rθ̇ = ẋ/2: Rs = 1/2
-    still = OMEGA                        # no spin relative to the vane: Rs = 1
-    wz = np.array([rolling, half, still, OMEGA])   # the last bead is too slow to count
-    assert vd.sliding_ratio(vx, wz, OMEGA, R) == pytest.approx((0 + 0.5 + 1) / 3)
-    assert vd.spin_velocity(rolling, OMEGA, R) == pytest.approx(vx[0])
+def test_spin_velocity_of_a_rolling_bead():
+    # Rθ̇ = −R(ω_z − Ω) (SPEC §4, Eq. 8) equals ẋ for a bead rolling without sliding. (Rs itself
+    # is the engine's, sliding_ratio_mean and probe_sliding_ratio: tests/cpp/test_probe.cpp.)
+    vx = 1.0
+    rolling = OMEGA - vx / R
+    assert vd.spin_velocity(rolling, OMEGA, R) == pytest.approx(vx)
 
 
 def test_mean_ci_uses_student_t():
@@ -119,15 +116,20 @@ STEPS = [
 def test_net_friction_of_opposite_forces_is_below_the_sum_of_magnitudes(tmp_path):
     # Rows after steps 3 and 5: 3 then 2 steps, so the rows must be weighted by their steps.
     data = write_probe_series(tmp_path / "r.h5", STEPS, rows_at=[3, 5])
-    np.testing.assert_array_equal(vd.row_steps(data), [0, 3, 2])
+    np.testing.assert_array_equal(vd.row_steps(data), [1, 3, 2])   # t = 0: one sample
     sum_N = 1 + 1 + 1 + 2 + 1 + 1 + 1 + 2                                  # 10 N
     sum_abs_T = 0.3 + 0.1 + 0.3 + 0.2 + 0.2 + 2 * math.sqrt(0.1**2 + 0.1**2) + 0.3
     net_T = math.hypot(0.3 - 0.1 + 0.3 + 0.0 - 0.2 + 0.1 + 0.1 - 0.3,      # Σ Tx = 0.2
                        0.2 - 0.1 + 0.1)                                      # Σ Tz = 0.2
     spec, net = sum_abs_T / sum_N, net_T / sum_N                  # 0.16828…, 0.028284…
-    assert vd.run_mu_eff(data) == pytest.approx(spec, rel=1e-12)
-    assert vd.run_net_friction(data) == pytest.approx(net, rel=1e-12)
-    assert vd.run_net_friction(data) < vd.run_mu_eff(data)
+    # the sums over the rows weighted by their steps (the engine's run means are checked
+    # against the same sums of its own series in test_output_layout)
+    s, w = data.series, vd.row_steps(data)
+    got_spec = vd.mu_eff(s["probe_sum_T"], s["probe_sum_N"], w)
+    got_net = vd.net_friction(s["probe_sum_Tx"], s["probe_sum_Tz"], s["probe_sum_N"], w)
+    assert got_spec == pytest.approx(spec, rel=1e-12)
+    assert got_net == pytest.approx(net, rel=1e-12)
+    assert got_net < got_spec
     assert net == pytest.approx(math.sqrt(0.08) / 10) and spec == pytest.approx(
         (1.4 + math.sqrt(0.08)) / 10)
     # one block over the three rows (t = 0 and the two intervals) gives the same ratios
@@ -143,14 +145,15 @@ def test_net_friction_of_opposite_forces_is_below_the_sum_of_magnitudes(tmp_path
 def test_net_friction_equals_mu_eff_when_forces_are_aligned(tmp_path):
     aligned = [[(-0.2, 0.0, 1.0), (-0.6, 0.0, 2.0)], [(-0.1, 0.0, 0.5)]]
     data = write_probe_series(tmp_path / "r.h5", aligned, rows_at=[1, 2])
-    assert vd.run_net_friction(data) == pytest.approx(vd.run_mu_eff(data))
-    assert vd.run_mu_eff(data) == pytest.approx(0.9 / 3.5)
+    s, w = data.series, vd.row_steps(data)
+    net = vd.net_friction(s["probe_sum_Tx"], s["probe_sum_Tz"], s["probe_sum_N"], w)
+    assert net == pytest.approx(vd.mu_eff(s["probe_sum_T"], s["probe_sum_N"], w))
+    assert net == pytest.approx(0.9 / 3.5)
 
 
 def test_net_friction_of_an_old_run_file_says_what_is_missing(tmp_path):
     data = write_probe_series(tmp_path / "old.h5", STEPS, rows_at=[3, 5], net=False)
     assert not vd.has_net_friction(data)
-    assert vd.run_mu_eff(data) > 0
     with pytest.raises(vd.MissingSeries, match="probe_sum_Tx.*older than"):
         vd.run_net_friction(data)
     with pytest.raises(vd.MissingSeries, match="old.h5"):

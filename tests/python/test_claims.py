@@ -207,13 +207,17 @@ def test_c10_layer_changing_beads_spin_opposite(runs):
 
 
 def test_mu_eff_mean_attribute_matches_the_series(runs):
-    """The engine's mu_eff_mean (Σ_steps Σ|T| / Σ_steps ΣN) and the series' interval means
-    weighted by the steps of their rows (vd.row_steps, the last row partial) agree to round-off;
-    the net friction, from the same rows, is at most μeff."""
+    """The engine's mu_eff_mean (Σ_steps Σ|T| / Σ_steps ΣN) and net_friction_mean, and the
+    series' interval means weighted by the steps of their rows (vd.row_steps, the last row
+    partial), which the μeff(t) of fig. 5 is made of, agree to round-off; the net friction is at
+    most μeff."""
     for run, data in runs["fig08"]:
-        assert vd.run_mu_eff(data) == pytest.approx(data["mu_eff_mean"], rel=1e-9), run.name
-        if vd.has_net_friction(data):
-            assert vd.run_net_friction(data) <= vd.run_mu_eff(data) * (1 + 1e-12), run.name
+        s, w = data.series, vd.row_steps(data)
+        assert vd.mu_eff(s["probe_sum_T"], s["probe_sum_N"], w) == pytest.approx(
+            data["mu_eff_mean"], rel=1e-9), run.name
+        assert vd.net_friction(s["probe_sum_Tx"], s["probe_sum_Tz"], s["probe_sum_N"], w) == \
+            pytest.approx(data["net_friction_mean"], rel=1e-9), run.name
+        assert vd.run_net_friction(data) <= vd.run_mu_eff(data) * (1 + 1e-12), run.name
 
 
 def test_sliding_ratio_from_snapshots_matches_the_engine(runs):

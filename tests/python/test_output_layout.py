@@ -32,8 +32,33 @@ SERIES_1D = documented_series("[S]")
 SERIES_BINS = documented_series("[S, B]")
 ROOT_ATTRS = ["contact.kt_resolved", "contact.bn_pair", "contact.bn_wall", "run.dt_resolved",
               "run.contact_time", "particles.mass", "omega", "bead_count", "steps", "end_time",
-              "end_reason", "mu_eff_mean", "mu_eff_all_mean", "sliding_ratio_mean", "wall_time", "experiment_file",
+              "end_reason", "mu_eff_mean", "mu_eff_all_mean", "net_friction_mean", "sliding_ratio_mean", "wall_time", "experiment_file",
               "experiment_toml", "overrides", "engine_version", "source_revision"]
+
+
+def test_python_definitions_agree_with_the_engine(run_file):
+    """Where figures/vanedem_data.py computes what the engine also gives: the series' interval
+    means weighted by their rows' steps (μeff(t) of fig. 5) sum to the engine's run means, and
+    its layer index (the layers at later snapshots, figs 6 and 7) is the engine's initial_layer
+    (engine/layer.hpp) at t = 0."""
+    import vanedem_data as vd
+    s = run_file["series"]
+    time = s["time"][:]
+    steps = np.ones(time.shape)
+    steps[1:] = np.rint(np.diff(time) / dt(run_file))
+    data = vd.RunData(run_file.filename)
+    np.testing.assert_array_equal(vd.row_steps(data), steps)
+    assert vd.mu_eff(s["probe_sum_T"][:], s["probe_sum_N"][:], steps) == pytest.approx(
+        run_file.attrs["mu_eff_mean"], rel=1e-9)
+    assert vd.net_friction(s["probe_sum_Tx"][:], s["probe_sum_Tz"][:], s["probe_sum_N"][:], steps) == \
+        pytest.approx(run_file.attrs["net_friction_mean"], rel=1e-9)
+    assert vd.run_mu_eff(data) == run_file.attrs["mu_eff_mean"]
+    assert vd.run_net_friction(data) == run_file.attrs["net_friction_mean"]
+    snap = run_file["snapshots"]
+    R = run_file.attrs["particles.radius"]
+    np.testing.assert_array_equal(vd.layer_index(snap["initial_position"][:, 1], R),
+                                  snap["initial_layer"][:])
+    assert snap["initial_layer"][:].max() >= 5   # the packing spans several layers
 
 
 def dt(f):
@@ -82,6 +107,7 @@ def test_snapshots_datasets_and_shapes(run_file):
     assert k == round(0.03 / dt(run_file)) // round(0.002 / dt(run_file)) + 1
     assert snap["id"].shape == (n,)
     assert snap["initial_position"].shape == (n, 3)
+    assert snap["initial_layer"].shape == (n,) and snap["initial_layer"].dtype == np.int64
     for name in ["position", "velocity", "spin"]:
         assert snap[name].shape == (k, n, 3), name
     for name in ["on_vane", "left_vane"]:
