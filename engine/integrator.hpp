@@ -17,14 +17,11 @@ inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullp
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 // The loops of the two half steps over elements [begin, end) of the flat arrays (distinct arrays:
-// __restrict lets them vectorise; begin is a multiple of 3). The first half step's loops also
-// leave the force and torque accumulators at their starting values for the next force
-// evaluation (the weight, and zero), in the same pass that reads them.
+// __restrict lets them vectorise; begin is a multiple of 3).
 // Returns the largest |v| of a component over the drift (m/s), for the neighbour list's bound on
 // how far the beads moved (NeighbourList::update).
 inline double kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
-                                      double* __restrict f, const double (&weight)[3], double a, double dt,
-                                      long begin, long end) {
+                                      const double* __restrict f, double a, double dt, long begin, long end) {
   double fastest = 0.0;
 #pragma omp simd reduction(max : fastest)
   for (long k = begin; k < end; ++k) {
@@ -34,15 +31,10 @@ inline double kick_drift_predict_part(double* __restrict v, double* __restrict x
     pv[k] = v[k] + dv;
     fastest = std::max(fastest, std::abs(v[k]));
   }
-  for (long k = begin; k < end; k += 3)
-    for (int c = 0; c < 3; ++c) f[k + c] = weight[c];
   return fastest;
 }
-inline void kick_reset_part(double* __restrict w, double* __restrict t, double c, long begin, long end) {
-  for (long k = begin; k < end; ++k) {
-    w[k] += c * t[k];
-    t[k] = 0.0;
-  }
+inline void kick_spin_part(double* __restrict w, const double* __restrict t, double c, long begin, long end) {
+  for (long k = begin; k < end; ++k) w[k] += c * t[k];
 }
 inline double kick_part(double* __restrict v, const double* __restrict f, double a, long begin, long end) {
   double sum = 0.0;  // of squares: only whether it is finite matters, so its order may change, and
@@ -73,21 +65,19 @@ struct BeadRanges {
 // The first half of a step, in one pass: v += h F/m, w += h torque/I (when rotations are free),
 // x += dt v, and the velocities predicted at the new time with the same forces, v + h F/m (the
 // dashpots' overlap rates, contact_law.hpp: only the normal relative velocity counts there, to
-// which the spins add nothing, so no spin is predicted); then F = weight (N) and torque = 0, the
-// accumulators' start for the next force evaluation. Returns the largest |v| of a velocity
-// component in the drift (m/s).
-inline double kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, std::vector<Vec3>& force,
-                               std::vector<Vec3>& torque, const Vec3& weight, double h, double dt, double mass,
+// which the spins add nothing, so no spin is predicted). Returns the largest |v| of a velocity
+// component in the drift (m/s). The forces are the last evaluation's, gravity's among them
+// (Simulation::gravity_forces).
+inline double kick_drift_predict(Beads& b, std::vector<Vec3>& predicted_velocity, const std::vector<Vec3>& force,
+                               const std::vector<Vec3>& torque, double h, double dt, double mass,
                                double inertia, bool rotations, const BeadRanges& ranges) {
   const double a = h / mass, c = h / inertia;
-  const double w3[3] = {weight.x(), weight.y(), weight.z()};
   double fastest[kMaxThreads] = {};  // per thread
   ranges.run([&](long begin, long end, int t) {
     fastest[t] = std::max(fastest[t], kick_drift_predict_part(flat(b.velocity), flat(b.position),
-                                                              flat(predicted_velocity), flat(force), w3, a, dt,
+                                                              flat(predicted_velocity), flat(force), a, dt,
                                                               begin, end));
-    if (rotations) kick_reset_part(flat(b.spin), flat(torque), c, begin, end);
-    else std::fill(flat(torque) + begin, flat(torque) + end, 0.0);
+    if (rotations) kick_spin_part(flat(b.spin), flat(torque), c, begin, end);
   });
   return *std::max_element(fastest, fastest + ranges.threads);
 }

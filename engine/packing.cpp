@@ -155,7 +155,7 @@ Beads with_zero_motion(std::vector<Vec3> positions) {
 
 }  // namespace
 
-Beads random_packing(const Params& p) {
+Beads random_packing(const PhysicsParams& p) {
   const double R = p.radius;
   Vec3 lo, hi;
   for (int a = 0; a < 3; ++a) {
@@ -308,7 +308,7 @@ Beads read_bead_file(const std::string& path, double radius) {
   return b;
 }
 
-Beads initial_beads(const Params& p) {
+Beads initial_beads(const PhysicsParams& p) {
   return p.file.empty() ? random_packing(p) : read_bead_file(p.file, p.radius);
 }
 

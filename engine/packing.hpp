@@ -10,13 +10,13 @@ namespace vanedem {
 
 // Random sequential placement, seeded: the same seed gives the same packing. Throws InputError
 // when the box cannot hold the beads.
-Beads random_packing(const Params& p);
+Beads random_packing(const PhysicsParams& p);
 
 // CSV with header x,y,z[,vx,vy,vz][,wx,wy,wz] (m, m/s, rad/s). Throws InputError naming the
 // file and line for unreadable files, malformed lines, unknown columns and overlapping beads.
 Beads read_bead_file(const std::string& path, double radius);
 
 // The beads of a run: the file if particles.file is set (path resolved by the caller), else the box.
-Beads initial_beads(const Params& p);
+Beads initial_beads(const PhysicsParams& p);
 
 }  // namespace vanedem

@@ -67,7 +67,7 @@ double tangential_stiffness(double kn, double poisson) {
   return 2.0 * (1.0 - poisson) / (2.0 - poisson) * kn;
 }
 
-Derived derive(const Params& p) {
+Derived derive(const PhysicsParams& p) {
   Derived d{};
   d.mass = 4.0 / 3.0 * M_PI * p.radius * p.radius * p.radius * p.density;
   d.inertia = 0.4 * d.mass * p.radius * p.radius;

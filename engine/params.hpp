@@ -10,7 +10,9 @@
 
 namespace vanedem {
 
-struct Params {
+// What the simulation is given: the beads, the contacts, the walls, gravity and the time step
+// (the sections [particles] to [run]).
+struct PhysicsParams {
   // [particles]
   long long count = 1500;
   double radius = 0.003;                              // m
@@ -47,6 +49,11 @@ struct Params {
   double dt = 0.0;             // s; 0: dt_fraction * contact time
   double dt_fraction = 0.02;
   bool rotations = true;
+};
+
+// What the measurements are given (the sections [probe] and [output]): the simulation does not
+// see them.
+struct MeasurementParams {
   // [probe]
   double probe_x_center = 0.15;    // m, 50 R
   double probe_half_width = 0.03;  // m, 10 R
@@ -57,6 +64,9 @@ struct Params {
   double snapshot_interval = 0.002;  // s; 0: no snapshots
   long long radial_bins = 5;
 };
+
+// The experiment: every key of docs/experiments.md.
+struct Params : PhysicsParams, MeasurementParams {};
 
 // One experiment key: its dotted name, where it lives in Params, its unit and meaning.
 using ParamMember = std::variant<double Params::*, long long Params::*, bool Params::*,
@@ -91,6 +101,6 @@ double tangential_stiffness(double kn, double poisson);
 double normal_damping(double m_eff, double kn, double restitution);
 // Duration of a collision of the linear spring-dashpot: pi / (sqrt(kn/m_eff - (bn/2m_eff)^2)).
 double contact_duration(double m_eff, double kn, double bn);
-Derived derive(const Params& p);
+Derived derive(const PhysicsParams& p);
 
 }  // namespace vanedem

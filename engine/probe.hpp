@@ -33,15 +33,20 @@ inline double sliding_ratio(double radial_velocity, double spin_z_relative, doub
   return std::fabs(radial_velocity + radius * spin_z_relative) / std::fabs(radial_velocity);
 }
 
-inline ProbeReading read_probe(const Simulation& sim) {
-  const Params& p = sim.params();
-  const double omega = sim.derived().omega;
+// The probe's reading of the last force evaluation. A contact's point on the vane is its bead's
+// centre in the vane's turning frame (x' along the vane, z' up it), and its tangential force the
+// spring's, T = -Kt dt (contact_law.hpp), in the components of that frame.
+inline ProbeReading read_probe(const Simulation& sim, const MeasurementParams& p) {
+  const double omega = sim.derived().omega, radius = sim.params().radius;
+  const ContactParams& law = sim.derived().wall_law;
   const TurningFrame frame = sim.vane().frame(sim.time());
+  const TurningFrame blade = sim.vane().blade(0, sim.time());
   ProbeReading r;
   for (const int k : sim.beads_on_vane0()) {
     const WallContact& c = sim.vane_contact(k, 0);
-    if (!c.touching || std::fabs(c.point.x() - p.probe_x_center) > p.probe_half_width ||
-        c.point.z() < p.probe_z_min || c.point.z() > p.probe_z_max)
+    const Vec3 point = blade.to_local(sim.beads().position[k]);
+    if (!c.touching || std::fabs(point.x() - p.probe_x_center) > p.probe_half_width ||
+        point.z() < p.probe_z_min || point.z() > p.probe_z_max)
       continue;
     r.sum_tangential_all += c.tangential;
     r.sum_normal_all += c.normal;
@@ -49,14 +54,14 @@ inline ProbeReading read_probe(const Simulation& sim) {
     if (c.normal > 0.0) {
       r.sum_tangential += c.tangential;
       r.sum_normal += c.normal;
-      r.sum_tangential_vector += c.tangential_force;
+      r.sum_tangential_vector += spring_force(law, c.spring);
       ++r.contacts;
     }
     const Vec3& x = sim.beads().position[k];
     const Vec3 v_rel = sim.beads().velocity[k] - sim.vane().velocity_at(x);
     const double radial = v_rel.dot(frame.radial);
     if (std::fabs(radial) < kSlidingRatioMinSpeed) continue;
-    r.sum_sliding_ratio += sliding_ratio(radial, sim.beads().spin[k].z() - omega, p.radius);
+    r.sum_sliding_ratio += sliding_ratio(radial, sim.beads().spin[k].z() - omega, radius);
     ++r.sliding_ratio_beads;
   }
   return r;

@@ -27,14 +27,16 @@ void add(ProbeReading& sum, const ProbeReading& r) {
 }
 }  // namespace
 
-Recorder::Recorder(const Simulation& sim)
-    : steps_per_row_(steps_per(sim.params().series_interval, sim.derived().dt)),
-      steps_per_snapshot_(sim.params().snapshot_interval > 0.0
-                              ? steps_per(sim.params().snapshot_interval, sim.derived().dt)
-                              : 0),
-      bins_(static_cast<std::size_t>(sim.params().radial_bins)),
+Recorder::Recorder(const Simulation& sim, const MeasurementParams& measure)
+    : m_(measure),
+      steps_per_row_(steps_per(measure.series_interval, sim.derived().dt)),
+      steps_per_snapshot_(measure.snapshot_interval > 0.0 ? steps_per(measure.snapshot_interval, sim.derived().dt)
+                                                          : 0),
+      bins_(static_cast<std::size_t>(measure.radial_bins)),
       interval_pp_contacts_(bins_, 0.0),
-      interval_pp_sliding_(bins_, 0.0) {
+      interval_pp_sliding_(bins_, 0.0),
+      step_pp_contacts_(bins_, 0),
+      step_pp_sliding_(bins_, 0) {
   for (const char* c : kColumnNames) series_.columns[c];
   const std::size_t n = sim.beads().size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
@@ -67,18 +69,42 @@ void Recorder::observe(const Simulation& sim) {
   }
   gravity_work_.add(gravity_power(sim) * dt);
 
-  const ProbeReading probe = read_probe(sim);
+  const ProbeReading probe = read_probe(sim, m_);
   ++interval_steps_;
   add(interval_, probe);
   add(total_, probe);
+  count_pair_contacts(sim);
   for (std::size_t b = 0; b < bins_; ++b) {
-    interval_pp_contacts_[b] += static_cast<double>(t.pp_contacts[b]);
-    interval_pp_sliding_[b] += static_cast<double>(t.pp_sliding[b]);
+    interval_pp_contacts_[b] += static_cast<double>(step_pp_contacts_[b]);
+    interval_pp_sliding_[b] += static_cast<double>(step_pp_sliding_[b]);
   }
   record_exits(sim);
 
   if (sim.steps() % steps_per_row_ == 0) write_row(sim);
   if (steps_per_snapshot_ > 0 && sim.steps() % steps_per_snapshot_ == 0) write_snapshot(sim);
+}
+
+// The bead-bead contacts of the evaluation in radial bins of [0, Lp) along the vane (SPEC §4,
+// fig. 11), by the vane-frame x of the contact point (the midpoint of the two centres), and
+// those at the Coulomb limit.
+void Recorder::count_pair_contacts(const Simulation& sim) {
+  std::fill(step_pp_contacts_.begin(), step_pp_contacts_.end(), 0);
+  std::fill(step_pp_sliding_.begin(), step_pp_sliding_.end(), 0);
+  const double length = sim.params().length;
+  const long long bins = static_cast<long long>(bins_);
+  const double bins_per_metre = static_cast<double>(m_.radial_bins) / length;
+  const TurningFrame frame = sim.vane().frame(sim.time());
+  const std::vector<Vec3>& x = sim.beads().position;
+  const std::vector<BeadPair>& pairs = sim.neighbours().pairs();
+  sim.for_each_pair_contact([&](int q, bool sliding) {
+    const int i = pairs[q].i, j = pairs[q].j;
+    const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
+    if (xc >= 0.0 && xc < length) {
+      const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), bins - 1);
+      ++step_pp_contacts_[bin];
+      step_pp_sliding_[bin] += sliding;
+    }
+  });
 }
 
 void Recorder::record_exits(const Simulation& sim) {

@@ -63,7 +63,8 @@ struct Exits {
 
 class Recorder {
  public:
-  explicit Recorder(const Simulation& sim);
+  // What to record: the probe's box, the intervals and the radial bins ([probe], [output]).
+  Recorder(const Simulation& sim, const MeasurementParams& measure);
   void observe(const Simulation& sim);  // after every step (and once at t = 0)
   void finish(const Simulation& sim);   // at the end: a last row if the last step was not one
 
@@ -78,8 +79,10 @@ class Recorder {
 
  private:
   void write_row(const Simulation& sim);
+  void count_pair_contacts(const Simulation& sim);  // the radial bins of one evaluation
   void write_snapshot(const Simulation& sim);
 
+  MeasurementParams m_;
   long long last_row_step_ = -1;
   long long steps_per_row_, steps_per_snapshot_;
   std::size_t bins_;
@@ -103,6 +106,7 @@ class Recorder {
   long long interval_steps_ = 0;
   ProbeReading interval_;  // sums over the interval's steps
   std::vector<double> interval_pp_contacts_, interval_pp_sliding_;
+  std::vector<long long> step_pp_contacts_, step_pp_sliding_;  // of one evaluation
   // run accumulators
   ProbeReading total_;
   long long beads_left_ = 0;

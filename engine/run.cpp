@@ -53,7 +53,7 @@ class TemporaryFile {
 void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, const Recorder& rec,
                   const std::string& end_reason, double wall_time, double cpu_time) {
   const Derived& d = sim.derived();
-  write_parameters(h5, sim.params());
+  write_parameters(h5, ex.params);
   h5.attribute("contact.kt_resolved", d.kt);
   h5.attribute("contact.bn_pair", d.bn_pair);
   h5.attribute("contact.bn_wall", d.bn_wall);
@@ -85,7 +85,7 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   const Series& s = rec.series();
   h5.group("/series");
   for (const auto& [name, column] : s.columns) h5.dataset("/series/" + name, column, {s.rows});
-  const std::size_t bins = static_cast<std::size_t>(sim.params().radial_bins);
+  const std::size_t bins = static_cast<std::size_t>(ex.params.radial_bins);
   h5.dataset("/series/pp_contacts", s.pp_contacts, {s.rows, bins});
   h5.dataset("/series/pp_sliding", s.pp_sliding, {s.rows, bins});
 
@@ -99,7 +99,7 @@ void write_output(H5Writer& h5, const Experiment& ex, const Simulation& sim, con
   h5.dataset("/exit/through_tip", exits.through_tip, {n_beads});
 
   const Snapshots& snap = rec.snapshots();
-  if (sim.params().snapshot_interval > 0.0) {
+  if (ex.params.snapshot_interval > 0.0) {
     const std::size_t n = sim.beads().size(), k = snap.count;
     h5.group("/snapshots");
     h5.dataset("/snapshots/time", snap.time, {k});
@@ -146,7 +146,7 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   std::signal(SIGTERM, on_signal);
 
   Simulation sim(p, std::move(beads), options.threads);
-  Recorder rec(sim);
+  Recorder rec(sim, ex.params);
   rec.observe(sim);
   const long long n_beads = static_cast<long long>(sim.beads().size());
   const double dt = sim.derived().dt;

@@ -19,7 +19,7 @@ constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (a speed se
 constexpr double kBlowUpOverlap = 0.25;
 }  // namespace
 
-Simulation::Simulation(const Params& params, Beads beads, int threads)
+Simulation::Simulation(const PhysicsParams& params, Beads beads, int threads)
     : p_(params),
       d_(derive(params)),
       weight_(d_.mass * Vec3(params.g[0], params.g[1], params.g[2])),
@@ -37,9 +37,7 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
                      std::to_string(kMaxThreads) + " threads" +
                      (kMaxThreads == 1 ? " (it was built without OpenMP)" : ""));
   const std::size_t n = beads_.size();
-  // The force accumulators start at the weight and zero; kick_drift_predict resets them so after
-  // each use.
-  force_.assign(n, weight_);
+  force_.assign(n, Vec3::Zero());  // (set at each evaluation: gravity_forces)
   torque_.assign(n, Vec3::Zero());
   wall_.assign(n * static_cast<std::size_t>(vane_.count), WallContact{});
   disc_contact_.assign(n, WallContact{});
@@ -50,14 +48,8 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
   pair_law_ = d_.pair_law;
   wall_law_ = d_.wall_law;
   disc_law_ = d_.disc_law;
-  tally_.pp_contacts.assign(p_.radial_bins, 0);
-  tally_.pp_sliding.assign(p_.radial_bins, 0);
   on_vane_.resize(vane_.count);
-  for (ThreadPart& part : parts_) {
-    part.on_vane.resize(vane_.count);
-    part.pp_contacts.assign(p_.radial_bins, 0);
-    part.pp_sliding.assign(p_.radial_bins, 0);
-  }
+  for (ThreadPart& part : parts_) part.on_vane.resize(vane_.count);
   try {
     compute_forces();
   } catch (const BlowUp& e) {  // not a blow-up: the initial state is impossible
@@ -70,7 +62,7 @@ Simulation::Simulation(const Params& params, Beads beads, int threads)
 
 void Simulation::step() {
   const double h = 0.5 * d_.dt;
-  const double fastest = kick_drift_predict(beads_, predicted_velocity_, force_, torque_, weight_, h, d_.dt, d_.mass,
+  const double fastest = kick_drift_predict(beads_, predicted_velocity_, force_, torque_, h, d_.dt, d_.mass,
                                             d_.inertia, p_.rotations, {range_start_, threads_});
   // how far a bead can have moved: |dt v| <= sqrt(3) dt max|v_c|, with room for the rounding of
   // x + dt v (under 2^-53 |x|, 1.1e-14 m within 100 m of the origin)
@@ -104,8 +96,7 @@ void Simulation::apply_impulses() {
 void Simulation::ThreadPart::reset(double overlap_so_far) {
   for (ContactEnergies& e : energy) e = ContactEnergies{};
   max_overlap = overlap_so_far;
-  std::fill(pp_contacts.begin(), pp_contacts.end(), 0);
-  std::fill(pp_sliding.begin(), pp_sliding.end(), 0);
+  pair_count = 0;
   deferred.clear();
   impulses.clear();
   pair_onsets.clear();
@@ -120,6 +111,13 @@ void Simulation::ThreadPart::fail(int bead, std::string what) {
   if (bad_bead >= 0) return;  // the first one counts
   bad_bead = bead;
   bad_what = std::move(what);
+}
+
+// Gravity, the first of a bead's forces (SPEC §1): F = m g, and no torque; the contacts' forces
+// and torques are added to these (pair_forces, vane_forces, disc_forces).
+void Simulation::gravity_forces(int first, int last) {
+  std::fill(force_.begin() + first, force_.begin() + last, weight_);
+  std::fill(torque_.begin() + first, torque_.begin() + last, Vec3::Zero());
 }
 
 // The force loop. The beads are cut into one range per thread (ranges of equal work, counted as
@@ -150,7 +148,8 @@ void Simulation::compute_forces() {
       ThreadPart& part = parts_[r];
       part.reset(max_overlap_);
       const int first = range_start_[r], last = range_start_[r + 1];
-      pair_forces(first, last, part);  // (force_ and torque_ start at the weight and zero)
+      gravity_forces(first, last);
+      pair_forces(first, last, part);
     }
 #pragma omp barrier
     for (int r = t; r < ranges; r += team) {
@@ -167,8 +166,6 @@ void Simulation::compute_forces() {
     }
   });
   for (ContactEnergies& e : tally_.kind) e = ContactEnergies{};
-  std::fill(tally_.pp_contacts.begin(), tally_.pp_contacts.end(), 0);
-  std::fill(tally_.pp_sliding.begin(), tally_.pp_sliding.end(), 0);
   for (auto& list : on_vane_) list.clear();
   for (int r = 0; r < ranges; ++r) {
     const ThreadPart& part = parts_[r];
@@ -185,10 +182,6 @@ void Simulation::compute_forces() {
       e.elastic += pe.elastic;
       e.wall_power += pe.wall_power;
       e.wall_work += pe.wall_work;
-    }
-    for (std::size_t b = 0; b < tally_.pp_contacts.size(); ++b) {
-      tally_.pp_contacts[b] += part.pp_contacts[b];
-      tally_.pp_sliding[b] += part.pp_sliding[b];
     }
     max_overlap_ = std::max(max_overlap_, part.max_overlap);
   }
@@ -211,8 +204,6 @@ void Simulation::compute_forces() {
 void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, contact2 = 4.0 * R * R, dt = d_.dt, h = 0.5 * dt;
   const bool initial = steps_ == 0;  // the state given at t = 0: its contacts were always on
-  const TurningFrame frame = vane_.frame(time_);
-  const double bins_per_metre = static_cast<double>(p_.radial_bins) / p_.length;
   const Vec3* __restrict x = beads_.position.data();
   const Vec3* __restrict v = beads_.velocity.data();
   const Vec3* __restrict w = beads_.spin.data();
@@ -243,6 +234,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   std::vector<ContactState>& states = part.pair_states;
   states.resize(static_cast<std::size_t>(count));
   ContactState* __restrict state = states.data();
+  part.pair_sliding.resize(static_cast<std::size_t>(count));
+  part.pair_count = count;
+  std::int32_t* __restrict sliding = part.pair_sliding.data();
   for (int s = 0; s < count; ++s) {
     const int q = picked[s];
     const int i = pairs[q].i, j = pairs[q].j;
@@ -297,12 +291,7 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     friction += c.friction_loss;
     damping_power += c.damping_power;
     elastic += c.elastic_energy;
-    const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
-    if (xc >= 0.0 && xc < p_.length) {
-      const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), p_.radial_bins - 1);
-      ++part.pp_contacts[bin];
-      part.pp_sliding[bin] += c.sliding;  // (not a branch: whether a contact slides is unpredictable)
-    }
+    sliding[s] = c.sliding;  // the contact's record (for_each_pair_contact)
   }
   // The contacts that began in this step: at the instant they did, the force was the dashpot's
   // alone, on the approach rate of the half step (the one before the contact acted).
@@ -434,11 +423,7 @@ void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const C
   wc.tangential = c.tangential;
   wc.damping_force = c.damping_force;
   wc.damping_power = c.damping_power;
-  // (from a local, not read back from wc: a packed load of the two scalars just stored would
-  // wait for them to reach the cache)
-  const Vec3 spring = plane.frame.to_local(c.spring);
-  wc.spring = spring;
-  wc.tangential_force = spring_force(law, spring);
+  wc.spring = plane.frame.to_local(c.spring);
 }
 
 // The partial step of a wall contact that began in this step (partial_step.hpp): at the instant
@@ -552,7 +537,6 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
         onset = began(margins(blade_before.to_local(x_before), x_before), margins(q, x[k]));
       }
       touching.push_back(wall_geometry(k, plane, wc, onset, part, "a vane"));
-      wc.point = Vec3(q.x(), 0.0, q.z());
       now.push_back(k);
     }
     for (const WallGeometry& g : touching)
@@ -599,7 +583,6 @@ void Simulation::disc_forces(int first, int last, ThreadPart& part) {
     Crossing onset{-1.0, 0};
     if (!wc.touching && !initial) onset = began(disc_.touch_margins(x_before, R), disc_.touch_margins(x, R));
     wall_law(wall_geometry(k, plane, wc, onset, part, "the disc"), plane, disc_law_, kBeadDisc, wc, part);
-    wc.point = frame.to_local(x);
   }
 }
 

@@ -1,6 +1,9 @@
 #pragma once
-// One simulation: the beads, the vane, the forces between them and the time stepping.
-// Measurements read what it exposes and never change it.
+// One simulation: the beads, the vane, the forces between them and the time stepping. It is given
+// the physics' parameters only (PhysicsParams); the measurements (probe.hpp, energy.hpp,
+// recorder.hpp) read what it exposes after each step, the contacts' records included, and never
+// change it.
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -21,9 +24,8 @@ struct WallContact {
   double tangential = 0.0;  // N, |T|
   double damping_force = 0.0;  // N, the dashpot's part of the normal force
   double damping_power = 0.0;  // W, its power on the predicted overlap rate
-  Vec3 tangential_force{0, 0, 0};  // N, T in the components of the plane's turning frame
   Vec3 spring{0, 0, 0};     // m, tangential spring in the components of the plane's turning frame
-  Vec3 point{0, 0, 0};      // m, contact point in that frame (for a vane: x' along it, 0, z' up it)
+                            // (its force: spring_force, contact_law.hpp)
 };
 
 // The kinds of contact, for the energy ledger.
@@ -58,7 +60,6 @@ struct ContactEnergies {
 // What one force evaluation produced besides the forces.
 struct StepTally {
   ContactEnergies kind[kContactKinds];  // [ContactKind]
-  std::vector<long long> pp_contacts, pp_sliding;  // bead-bead contacts per radial bin, and sliding ones
 };
 
 // The run blew up: NaN, or an overlap over kBlowUpOverlap of R (simulation.cpp).
@@ -71,13 +72,13 @@ class Simulation {
  public:
   // threads: of the force loop (1 to kMaxThreads, threads.hpp); the results depend on it only
   // through the order in which forces are summed.
-  Simulation(const Params& params, Beads beads, int threads = 1);
+  Simulation(const PhysicsParams& params, Beads beads, int threads = 1);
 
   void step();  // advance by one time step
 
   double time() const { return time_; }
   long long steps() const { return steps_; }
-  const Params& params() const { return p_; }
+  const PhysicsParams& params() const { return p_; }
   const Derived& derived() const { return d_; }
   const Vec3& weight() const { return weight_; }  // N, one bead's m g
   const Vane& vane() const { return vane_; }
@@ -96,14 +97,22 @@ class Simulation {
   // The beads touching vane 0 at the last force evaluation, in increasing order.
   const std::vector<int>& beads_on_vane0() const { return on_vane_[0]; }
   const StepTally& tally() const { return tally_; }
+  // The bead-bead contacts of the last force evaluation: f(q, sliding) for every listed pair q
+  // (an index into neighbours().pairs()) that touched, sliding if at the Coulomb limit, in the
+  // order of the force loop. (A template: no call through a pointer per contact.)
+  template <class F>
+  void for_each_pair_contact(F&& f) const {
+    for (const ThreadPart& part : parts_)
+      for (int s = 0; s < part.pair_count; ++s) f(part.touching_pairs[s], part.pair_sliding[s] != 0);
+  }
   const NeighbourList& neighbours() const { return neighbours_; }
   double max_overlap() const { return max_overlap_; }  // m, largest overlap seen so far
   int threads() const { return threads_; }
 
  private:
   // What one thread of the force loop sums on its own: energies (J), the largest overlap (m),
-  // the bead-bead contacts per radial bin, the forces on beads of later threads' ranges, and the
-  // first blow-up it met (thrown once the threads are done).
+  // the forces on beads of later threads' ranges, and the first blow-up it met (thrown once the
+  // threads are done); and the records of its touching pairs (for_each_pair_contact).
   // A plane turning with the vanes (a vane or the disc) at the evaluation: its frame, normal and
   // offset (a bead at x is x.normal - offset from it), and its normal half a step before; z x
   // normal at both times (the walls' velocities, wall_geometry).
@@ -144,11 +153,13 @@ class Simulation {
   struct ThreadPart {
     ContactEnergies energy[kContactKinds];
     double max_overlap;
-    std::vector<long long> pp_contacts, pp_sliding;
     std::vector<Deferred> deferred;
     std::vector<Impulse> impulses;
     std::vector<std::vector<int>> on_vane;  // [vane]: the range's beads touching it
-    std::vector<int> touching_pairs;  // the listed pairs in contact (pair_forces' scratch)
+    std::vector<int> touching_pairs;  // the listed pairs in contact, the first pair_count of it
+    std::vector<std::int32_t> pair_sliding;  // [touching pair]: at the Coulomb limit (an int32: a
+                                             // char store may alias the loop's other data)
+    int pair_count = 0;
     std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
     std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch)
     std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
@@ -162,6 +173,7 @@ class Simulation {
     void fail(int bead, std::string what);
   };
   void compute_forces();
+  void gravity_forces(int first, int last);  // beads [first, last): F = m g, torque 0
   void pair_forces(int first, int last, ThreadPart& part);  // the pairs of beads [first, last)
   void release_pair(int q, ThreadPart& part);  // listed pair q stopped touching in this step
   void vane_forces(int first, int last, ThreadPart& part);
@@ -183,9 +195,9 @@ class Simulation {
   void apply_impulses();
   [[noreturn]] void blow_up(int bead, const std::string& what) const;
 
-  Params p_;
+  PhysicsParams p_;
   Derived d_;
-  Vec3 weight_;  // N, one bead's m g: where the force accumulators start at each evaluation
+  Vec3 weight_;  // N, one bead's m g, its gravity force (gravity_forces)
   Vane vane_;
   Disc disc_;
   Beads beads_;

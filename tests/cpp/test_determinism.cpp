@@ -14,7 +14,7 @@ using namespace vanedem;
 namespace {
 Series run_once(const Params& p, int threads = 1) {
   Simulation sim(p, initial_beads(p), threads);
-  Recorder rec(sim);
+  Recorder rec(sim, p);
   rec.observe(sim);
   while (sim.time() < p.duration) {
     sim.step();

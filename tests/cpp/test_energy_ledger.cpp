@@ -31,7 +31,7 @@ Ledger run(std::vector<std::string> overrides, int threads = 1) {
   overrides.push_back("output.snapshot_interval=0");
   const Experiment ex = load_experiment(VANEDEM_SOURCE_DIR "/experiments/paper.toml", overrides);
   Simulation sim(ex.params, initial_beads(ex.params), threads);
-  Recorder rec(sim);
+  Recorder rec(sim, ex.params);
   rec.observe(sim);
   const double end = ex.params.duration > 0 ? ex.params.duration : 0.5;
   const long long steps = std::llround(end / sim.derived().dt);

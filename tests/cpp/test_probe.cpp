@@ -24,13 +24,13 @@ TEST(Probe, EffectiveFrictionOverPressingContactsNeverExceedsMu) {
   const Experiment ex = load_experiment(VANEDEM_SOURCE_DIR "/experiments/paper.toml",
                                         {"contact.mu_wall=0.8", "run.rotations=false", "output.snapshot_interval=0"});
   Simulation sim(ex.params, initial_beads(ex.params));
-  Recorder rec(sim);
+  Recorder rec(sim, ex.params);
   rec.observe(sim);
   long long pulling = 0, pressing = 0;
   while (sim.time() < 0.04) {
     sim.step();
     rec.observe(sim);
-    const ProbeReading r = read_probe(sim);
+    const ProbeReading r = read_probe(sim, ex.params);
     ASSERT_LE(r.sum_tangential, mu * r.sum_normal * (1 + 1e-12)) << "step " << sim.steps();
     pressing += r.contacts;
     pulling += r.contacts_all - r.contacts;
@@ -53,13 +53,13 @@ TEST(Probe, SlidingContactGivesMu) {
   Beads b = test_setup::beads_at({Vec3(x0, p.radius, z)});
   b.velocity[0] = Vec3(0, d.omega * x0, 0);  // at rest in the vane frame
   Simulation sim(p, b);
-  Recorder rec(sim);
+  Recorder rec(sim, p);
   rec.observe(sim);
   long long contacts = 0;
   while (sim.vane().frame(sim.time()).to_local(sim.beads().position[0]).x() < 0.2) {  // past the probe's 0.18 m
     sim.step();
     rec.observe(sim);
-    contacts += read_probe(sim).contacts;
+    contacts += read_probe(sim, p).contacts;
   }
   ASSERT_GT(contacts, 100);
   EXPECT_NEAR(rec.mu_eff_mean(), p.mu_wall, 1e-12);

@@ -16,7 +16,7 @@ namespace {
 
 // Runs until the first bead has left the vanes; returns the recorder.
 Recorder run_to_exit(Simulation& sim) {
-  Recorder rec(sim);
+  Recorder rec(sim, MeasurementParams{});
   rec.observe(sim);
   while (rec.beads_left() == 0 && sim.time() < 1.0) {
     sim.step();
@@ -127,7 +127,7 @@ TEST(Spreader, LedgerWithDiscAndTwoVanes) {
       VANEDEM_SOURCE_DIR "/experiments/paper.toml",
       {"particles.count=400", "vane.count=2", "disc.enabled=true", "disc.z=0.0", "output.snapshot_interval=0"});
   Simulation sim(ex.params, initial_beads(ex.params));
-  Recorder rec(sim);
+  Recorder rec(sim, ex.params);
   rec.observe(sim);
   long long disc_contacts = 0;
   while (rec.beads_left() < 400 && sim.time() < 0.5) {
