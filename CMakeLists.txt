@@ -29,13 +29,36 @@ add_custom_target(vanedem_version
           -DVERSION=${PROJECT_VERSION} -P ${CMAKE_SOURCE_DIR}/engine/version.cmake
   BYPRODUCTS ${CMAKE_BINARY_DIR}/generated/version.hpp)
 
-add_library(vanedem_core STATIC
+# The engine in three layers (engine/layers.cmake, checked at every build): the physics depends
+# on Eigen only, the measurements on the physics, the I/O (experiment files, HDF5, XDMF, the
+# commands) on both and on HDF5 and toml11.
+add_custom_target(vanedem_layers
+  COMMAND ${CMAKE_COMMAND} -DSRC=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/engine/layers.cmake
+  COMMENT "engine/layers.cmake: the physics includes neither the measurements nor the I/O")
+
+add_library(vanedem_physics STATIC
   engine/params.cpp
-  engine/config.cpp
   engine/packing.cpp
   engine/neighbour_list.cpp
   engine/simulation.cpp
-  engine/recorder.cpp
+)
+target_include_directories(vanedem_physics PUBLIC engine)
+target_link_libraries(vanedem_physics PUBLIC Eigen3::Eigen)
+# `omp simd` loops (reductions whose order does not matter) vectorise with or without OpenMP.
+target_compile_options(vanedem_physics PUBLIC -fopenmp-simd)
+if(VANEDEM_OPENMP)
+  find_package(OpenMP REQUIRED)
+  target_link_libraries(vanedem_physics PUBLIC OpenMP::OpenMP_CXX)
+else()
+  target_compile_options(vanedem_physics PUBLIC -Wno-unknown-pragmas)  # the force loop's, unused
+endif()
+add_dependencies(vanedem_physics vanedem_layers)
+
+add_library(vanedem_measurement STATIC engine/recorder.cpp)
+target_link_libraries(vanedem_measurement PUBLIC vanedem_physics)
+
+add_library(vanedem_io STATIC
+  engine/config.cpp
   engine/h5_writer.cpp
   engine/run.cpp
   engine/h5_reader.cpp
@@ -44,19 +67,16 @@ add_library(vanedem_core STATIC
   engine/lammps_export.cpp
   engine/lammps_import.cpp
 )
-target_include_directories(vanedem_core PUBLIC engine ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
-target_link_libraries(vanedem_core PUBLIC Eigen3::Eigen ${HDF5_C_LIBRARIES})
-target_compile_options(vanedem_core PRIVATE -Wall -Wextra)
-# `omp simd` loops (reductions whose order does not matter) vectorise with or without OpenMP.
-target_compile_options(vanedem_core PUBLIC -fopenmp-simd)
-if(VANEDEM_OPENMP)
-  find_package(OpenMP REQUIRED)
-  target_link_libraries(vanedem_core PUBLIC OpenMP::OpenMP_CXX)
-else()
-  target_compile_options(vanedem_core PUBLIC -Wno-unknown-pragmas)  # the force loop's, unused
-endif()
+target_include_directories(vanedem_io PUBLIC ${CMAKE_BINARY_DIR}/generated ${HDF5_INCLUDE_DIRS})
+target_link_libraries(vanedem_io PUBLIC vanedem_measurement ${HDF5_C_LIBRARIES})
+add_dependencies(vanedem_io vanedem_version)
+foreach(lib vanedem_physics vanedem_measurement vanedem_io)
+  target_compile_options(${lib} PRIVATE -Wall -Wextra)
+endforeach()
 
-add_dependencies(vanedem_core vanedem_version)
+# All of it, for the command and the tests.
+add_library(vanedem_core INTERFACE)
+target_link_libraries(vanedem_core INTERFACE vanedem_io)
 
 add_executable(vanedem engine/main.cpp)
 target_link_libraries(vanedem PRIVATE vanedem_core)
