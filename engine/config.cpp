@@ -222,6 +222,16 @@ Experiment load_experiment(const std::string& path, const std::vector<std::strin
   return ex;
 }
 
+// The dotted name of an experiment key, from its member: the name is written once, in
+// param_keys() (params.cpp).
+template <class T, class Section>
+std::string key_of(T Section::*member) {
+  T Params::*target = member;  // (a member of one of Params' sections is one of Params)
+  for (const ParamKey& key : param_keys())
+    if (const auto* m = std::get_if<T Params::*>(&key.member); m && *m == target) return key.name;
+  throw std::logic_error("an experiment key missing from param_keys()");
+}
+
 void validate(const Params& p, const std::map<std::string, std::string>& origin) {
   auto require = [&](bool ok, const std::string& key, const std::string& value, const std::string& rule) {
     if (!ok) throw InputError(where_of(origin, key) + " = " + value + ": " + rule);
@@ -232,41 +242,41 @@ void validate(const Params& p, const std::map<std::string, std::string>& origin)
     s << x;
     return s.str();
   };
-  require(p.count >= 1, "particles.count", std::to_string(p.count), "must be at least 1");
-  require(p.radius > 0, "particles.radius", num(p.radius), "must be > 0");
-  require(p.density > 0, "particles.density", num(p.density), "must be > 0");
-  require(p.seed >= 0, "particles.seed", std::to_string(p.seed), "must be >= 0");
+  require(p.count >= 1, key_of(&Params::count), std::to_string(p.count), "must be at least 1");
+  require(p.radius > 0, key_of(&Params::radius), num(p.radius), "must be > 0");
+  require(p.density > 0, key_of(&Params::density), num(p.density), "must be > 0");
+  require(p.seed >= 0, key_of(&Params::seed), std::to_string(p.seed), "must be >= 0");
   if (p.file.empty())
     for (int a = 0; a < 3; ++a)
-      require(p.box_max[a] - p.box_min[a] >= 2.0 * p.radius, "particles.box_max",
+      require(p.box_max[a] - p.box_min[a] >= 2.0 * p.radius, key_of(&Params::box_max),
               "[" + num(p.box_max[0]) + ", " + num(p.box_max[1]) + ", " + num(p.box_max[2]) + "]",
               "the box must be at least one bead diameter (2R) wide along x, y and z beyond box_min");
-  require(p.kn > 0, "contact.kn", num(p.kn), "must be > 0");
-  require(p.kt >= 0, "contact.kt", num(p.kt), "must be >= 0 (0 means the Poisson-ratio formula)");
-  require(p.poisson >= 0 && p.poisson <= 0.5, "contact.poisson", num(p.poisson), "must be in [0, 0.5]");
-  require(p.restitution > 0 && p.restitution <= 1, "contact.restitution", num(p.restitution), "must be in (0, 1]");
-  require(p.mu_wall >= 0, "contact.mu_wall", num(p.mu_wall), "friction must be >= 0");
-  require(p.mu_bead >= 0, "contact.mu_bead", num(p.mu_bead), "friction must be >= 0");
-  require(p.length > 0, "vane.length", num(p.length), "must be > 0");
-  require(p.vane_z_min < p.vane_z_max, "vane.z_min", num(p.vane_z_min), "must be below vane.z_max = " + num(p.vane_z_max));
-  require(p.vane_count >= 1 && p.vane_count <= 64, "vane.count", std::to_string(p.vane_count), "must be in [1, 64]");
-  require(std::fabs(p.pitch_deg) < 80, "vane.pitch_deg", num(p.pitch_deg), "must be within (-80, 80) degrees");
-  require(p.disc_radius > 0, "disc.radius", num(p.disc_radius), "must be > 0");
-  require(p.mu_disc >= 0, "disc.mu", num(p.mu_disc), "friction must be >= 0");
-  require(p.duration >= 0, "run.duration", num(p.duration), "must be >= 0 (0: until the beads have left the vane)");
-  require(p.max_duration > 0, "run.max_duration", num(p.max_duration), "must be > 0");
-  require(p.dt >= 0, "run.dt", num(p.dt), "must be >= 0 (0: dt_fraction times the contact time)");
-  require(p.dt_fraction > 0 && p.dt_fraction <= 0.1, "run.dt_fraction", num(p.dt_fraction),
+  require(p.kn > 0, key_of(&Params::kn), num(p.kn), "must be > 0");
+  require(p.kt >= 0, key_of(&Params::kt), num(p.kt), "must be >= 0 (0 means the Poisson-ratio formula)");
+  require(p.poisson >= 0 && p.poisson <= 0.5, key_of(&Params::poisson), num(p.poisson), "must be in [0, 0.5]");
+  require(p.restitution > 0 && p.restitution <= 1, key_of(&Params::restitution), num(p.restitution), "must be in (0, 1]");
+  require(p.mu_wall >= 0, key_of(&Params::mu_wall), num(p.mu_wall), "friction must be >= 0");
+  require(p.mu_bead >= 0, key_of(&Params::mu_bead), num(p.mu_bead), "friction must be >= 0");
+  require(p.length > 0, key_of(&Params::length), num(p.length), "must be > 0");
+  require(p.vane_z_min < p.vane_z_max, key_of(&Params::vane_z_min), num(p.vane_z_min), "must be below vane.z_max = " + num(p.vane_z_max));
+  require(p.vane_count >= 1 && p.vane_count <= 64, key_of(&Params::vane_count), std::to_string(p.vane_count), "must be in [1, 64]");
+  require(std::fabs(p.pitch_deg) < 80, key_of(&Params::pitch_deg), num(p.pitch_deg), "must be within (-80, 80) degrees");
+  require(p.disc_radius > 0, key_of(&Params::disc_radius), num(p.disc_radius), "must be > 0");
+  require(p.mu_disc >= 0, key_of(&Params::mu_disc), num(p.mu_disc), "friction must be >= 0");
+  require(p.duration >= 0, key_of(&Params::duration), num(p.duration), "must be >= 0 (0: until the beads have left the vane)");
+  require(p.max_duration > 0, key_of(&Params::max_duration), num(p.max_duration), "must be > 0");
+  require(p.dt >= 0, key_of(&Params::dt), num(p.dt), "must be >= 0 (0: dt_fraction times the contact time)");
+  require(p.dt_fraction > 0 && p.dt_fraction <= 0.1, key_of(&Params::dt_fraction), num(p.dt_fraction),
           "must be in (0, 0.1]: a time step above a tenth of the contact time is unstable or inaccurate");
   const Derived d = derive(p);
-  require(d.dt <= 0.1 * d.contact_time * (1 + 1e-12), "run.dt", num(p.dt),
+  require(d.dt <= 0.1 * d.contact_time * (1 + 1e-12), key_of(&Params::dt), num(p.dt),
           "is above a tenth of the bead-bead contact time tc = " + num(d.contact_time) +
               " s; the largest safe value is tc/10 = " + num(0.1 * d.contact_time) + " s");
-  require(p.probe_half_width > 0, "probe.half_width", num(p.probe_half_width), "must be > 0");
-  require(p.probe_z_min < p.probe_z_max, "probe.z_min", num(p.probe_z_min), "must be below probe.z_max = " + num(p.probe_z_max));
-  require(p.series_interval > 0, "output.series_interval", num(p.series_interval), "must be > 0");
-  require(p.snapshot_interval >= 0, "output.snapshot_interval", num(p.snapshot_interval), "must be >= 0 (0: no snapshots)");
-  require(p.radial_bins >= 1 && p.radial_bins <= 10000, "output.radial_bins", std::to_string(p.radial_bins), "must be in [1, 10000]");
+  require(p.probe_half_width > 0, key_of(&Params::probe_half_width), num(p.probe_half_width), "must be > 0");
+  require(p.probe_z_min < p.probe_z_max, key_of(&Params::probe_z_min), num(p.probe_z_min), "must be below probe.z_max = " + num(p.probe_z_max));
+  require(p.series_interval > 0, key_of(&Params::series_interval), num(p.series_interval), "must be > 0");
+  require(p.snapshot_interval >= 0, key_of(&Params::snapshot_interval), num(p.snapshot_interval), "must be >= 0 (0: no snapshots)");
+  require(p.radial_bins >= 1 && p.radial_bins <= 10000, key_of(&Params::radial_bins), std::to_string(p.radial_bins), "must be in [1, 10000]");
 }
 
 }  // namespace vanedem

@@ -20,6 +20,7 @@
 #include "layer.hpp"
 #include "parameter_attributes.hpp"
 #include "probe.hpp"
+#include "recorder.hpp"
 #include "vane.hpp"
 #include "version.hpp"
 #include "xdmf_writer.hpp"
@@ -345,11 +346,17 @@ void import_lammps(const std::string& dir_name, const std::string& output) {
   }
 
   // The series, one row per thermo row (every series row and the last step).
+  // The columns LAMMPS' outputs give, of the one list of series columns (recorder.hpp); the
+  // others are absent (docs/output-format.md).
   std::map<std::string, std::vector<double>> s;
-  const char* names[] = {"time", "theta", "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts",
-                         "probe_sum_T_all", "probe_sum_N_all", "probe_contacts_all", "probe_sliding_ratio",
-                         "E_trans", "E_rot", "x_mean", "beads_on_vane", "beads_left"};
-  for (const char* c : names) s[c];
+  const Column imported[] = {Column::time, Column::theta, Column::probe_sum_T, Column::probe_sum_N,
+                             Column::probe_sum_Tx, Column::probe_sum_Tz, Column::probe_contacts,
+                             Column::probe_sum_T_all, Column::probe_sum_N_all, Column::probe_contacts_all,
+                             Column::probe_sliding_ratio, Column::E_trans, Column::E_rot, Column::x_mean,
+                             Column::beads_on_vane, Column::beads_left};
+  for (const Column c : imported) s[kColumnNames[static_cast<int>(c)]];
+  // (at(): a column not in `imported` is an error, not a new column)
+  auto column = [&](Column c) -> std::vector<double>& { return s.at(kColumnNames[static_cast<int>(c)]); };
   ProbeSums total;
   long long previous = -1;
   for (const auto& row : log.rows) {
@@ -390,25 +397,25 @@ void import_lammps(const std::string& dir_name, const std::string& output) {
     }
     long long left = 0;
     for (const auto& e : exits) left += e.step >= 0 && e.step <= step;
-    s["time"].push_back(t);
-    s["theta"].push_back(d.omega * t);
-    s["probe_sum_T"].push_back(mean.T * w);
-    s["probe_sum_N"].push_back(mean.N * w);
-    s["probe_sum_Tx"].push_back(mean.Tx * w);
-    s["probe_sum_Tz"].push_back(mean.Tz * w);
-    s["probe_contacts"].push_back(mean.contacts * w);
-    s["probe_sum_T_all"].push_back(mean.T_all * w);
-    s["probe_sum_N_all"].push_back(mean.N_all * w);
-    s["probe_contacts_all"].push_back(mean.contacts_all * w);
-    s["probe_sliding_ratio"].push_back(mean.rs_beads > 0 ? mean.rs / mean.rs_beads : kNaN);
-    s["E_trans"].push_back(ke);
-    s["E_rot"].push_back(erot);
-    s["x_mean"].push_back(xsum / static_cast<double>(n));
-    s["beads_on_vane"].push_back(row[6]);
-    s["beads_left"].push_back(static_cast<double>(left));
+    column(Column::time).push_back(t);
+    column(Column::theta).push_back(d.omega * t);
+    column(Column::probe_sum_T).push_back(mean.T * w);
+    column(Column::probe_sum_N).push_back(mean.N * w);
+    column(Column::probe_sum_Tx).push_back(mean.Tx * w);
+    column(Column::probe_sum_Tz).push_back(mean.Tz * w);
+    column(Column::probe_contacts).push_back(mean.contacts * w);
+    column(Column::probe_sum_T_all).push_back(mean.T_all * w);
+    column(Column::probe_sum_N_all).push_back(mean.N_all * w);
+    column(Column::probe_contacts_all).push_back(mean.contacts_all * w);
+    column(Column::probe_sliding_ratio).push_back(mean.rs_beads > 0 ? mean.rs / mean.rs_beads : kNaN);
+    column(Column::E_trans).push_back(ke);
+    column(Column::E_rot).push_back(erot);
+    column(Column::x_mean).push_back(xsum / static_cast<double>(n));
+    column(Column::beads_on_vane).push_back(row[6]);
+    column(Column::beads_left).push_back(static_cast<double>(left));
     previous = step;
   }
-  const std::size_t rows = s["time"].size();
+  const std::size_t rows = column(Column::time).size();
 
   std::string end_reason = log.halted ? "all beads left the vane" : until_left ? "max_duration" : "duration";
   const std::string version = log.version.empty() ? "unknown" : log.version;
