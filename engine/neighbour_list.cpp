@@ -195,8 +195,8 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
       std::sort(pairs_.begin() + pair_start_[k], pairs_.begin() + pair_start_[k + 1],
                 [](const BeadPair& a, const BeadPair& b) { return a.j < b.j; });
   });
-  // 6. Every pair starts untouched; then the pairs of the old list that were touching (few: one
-  //    in 13 on the bench run) carry their history to the same pair in the new one, found among
+  // 6. Every pair starts untouched; then the pairs of the old list that were touching (a small
+  //    share of the listed pairs) carry their history to the same pair in the new one, found among
   //    its bead i's pairs (both lists are ordered by (i, j)). A pair touching at the last force
   //    evaluation is still within the cutoff, unless a bead moved farther than the skin in one
   //    step. Both loops are shared among the threads; each old pair has its own new pair, so the

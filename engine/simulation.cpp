@@ -13,9 +13,9 @@ namespace vanedem {
 namespace {
 constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (a speed setting: docs/performance.md)
 // Overlap, in bead radii, that stops a run as blown up. Not 5 %: the paper's own run goes past
-// 5 % (its max_overlap attribute) when the vane first meets the beads at rest (a single bead hit at the box's far edge,
-// 4.9 m/s, already compresses 0.57 v sqrt(m/Kn) = 4.8 % of R). An unstable step grows the
-// overlap without bound, so 25 % separates the two.
+// 5 % (its max_overlap attribute) when the vane first meets the beads at rest (a single bead hit
+// at the box's far edge, 4.9 m/s, already compresses 0.57 v sqrt(m/Kn) = 4.8 % of R). An
+// unstable step grows the overlap without bound, so 25 % separates the two.
 constexpr double kBlowUpOverlap = 0.25;
 }  // namespace
 
