@@ -116,8 +116,15 @@ void Simulation::ThreadPart::fail(int bead, std::string what) {
 // Gravity, the first of a bead's forces (SPEC §1): F = m g, and no torque; the contacts' forces
 // and torques are added to these (pair_forces, vane_forces, disc_forces).
 void Simulation::gravity_forces(int first, int last) {
-  std::fill(force_.begin() + first, force_.begin() + last, weight_);
-  std::fill(torque_.begin() + first, torque_.begin() + last, Vec3::Zero());
+  // (as flat arrays, both in one loop of plain stores: integrator.hpp)
+  double* __restrict f = flat(force_);
+  double* __restrict t = flat(torque_);
+  const double w[3] = {weight_.x(), weight_.y(), weight_.z()};
+  for (long k = 3L * first; k < 3L * last; k += 3)
+    for (int c = 0; c < 3; ++c) {
+      f[k + c] = w[c];
+      t[k + c] = 0.0;
+    }
 }
 
 // The force loop. The beads are cut into one range per thread (ranges of equal work, counted as
