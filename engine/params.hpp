@@ -6,9 +6,13 @@
 #include <variant>
 #include <vector>
 
+#include "contact_law.hpp"
+
 namespace vanedem {
 
-struct Params {
+// What the simulation is given: the beads, the contacts, the walls, gravity and the time step
+// (the sections [particles] to [run]).
+struct PhysicsParams {
   // [particles]
   long long count = 1500;
   double radius = 0.003;                              // m
@@ -45,6 +49,11 @@ struct Params {
   double dt = 0.0;             // s; 0: dt_fraction * contact time
   double dt_fraction = 0.02;
   bool rotations = true;
+};
+
+// What the measurements are given (the sections [probe] and [output]): the simulation does not
+// see them.
+struct MeasurementParams {
   // [probe]
   double probe_x_center = 0.15;    // m, 50 R
   double probe_half_width = 0.03;  // m, 10 R
@@ -55,6 +64,9 @@ struct Params {
   double snapshot_interval = 0.002;  // s; 0: no snapshots
   long long radial_bins = 5;
 };
+
+// The experiment: every key of docs/experiments.md.
+struct Params : PhysicsParams, MeasurementParams {};
 
 // One experiment key: its dotted name, where it lives in Params, its unit and meaning.
 using ParamMember = std::variant<double Params::*, long long Params::*, bool Params::*,
@@ -68,7 +80,8 @@ struct ParamKey {
 const std::vector<ParamKey>& param_keys();
 const ParamKey* find_param_key(const std::string& name);
 
-// Quantities derived from the parameters (SPEC §3).
+// Quantities derived from the parameters (SPEC §3), all here (derive, params.cpp): nothing else
+// derives a physical quantity from Params.
 struct Derived {
   double mass;           // kg
   double inertia;        // kg m^2, 2/5 m R^2
@@ -78,11 +91,16 @@ struct Derived {
   double contact_time;   // s, bead-bead contact duration of the damped spring
   double dt;             // s
   double omega;          // rad/s
+  // The contact law's parameters (contact_law.hpp) of each kind of contact: Kn, Kt, bn and the
+  // friction of the pair (mu' bead-bead, mu bead-vane, the disc's bead-disc)
+  ContactParams pair_law, wall_law, disc_law;
 };
+// Kt from Kn and Poisson's ratio nu when not given: 2(1 - nu)/(2 - nu) Kn (SPEC §3).
+double tangential_stiffness(double kn, double poisson);
 // Normal damping giving restitution e for effective mass m_eff: 2 sqrt(m_eff kn) |ln e| / sqrt(pi^2 + ln^2 e).
 double normal_damping(double m_eff, double kn, double restitution);
 // Duration of a collision of the linear spring-dashpot: pi / (sqrt(kn/m_eff - (bn/2m_eff)^2)).
 double contact_duration(double m_eff, double kn, double bn);
-Derived derive(const Params& p);
+Derived derive(const PhysicsParams& p);
 
 }  // namespace vanedem

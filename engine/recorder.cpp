@@ -2,23 +2,17 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
 
 namespace vanedem {
 namespace {
 long long steps_per(double interval, double dt) {
   return std::max<long long>(1, std::llround(interval / dt));
 }
-// The columns of /series (docs/output-format.md), in the order write_row fills them.
-const char* const kColumns[] = {
-    "time", "theta",
-    "probe_sum_T", "probe_sum_N", "probe_sum_Tx", "probe_sum_Tz", "probe_contacts",
-    "probe_sum_T_all", "probe_sum_N_all", "probe_contacts_all", "probe_sliding_ratio",
-    "E_trans", "E_rot", "E_elastic", "E_friction", "E_damping",
-    "E_elastic_bead", "E_elastic_vane", "E_elastic_disc",
-    "E_friction_bead", "E_friction_vane", "E_friction_disc",
-    "E_damping_bead", "E_damping_vane", "E_damping_disc",
-    "W_vane", "W_disc", "W_gravity", "x_mean", "beads_on_vane", "beads_left"};
-constexpr const char* kKindSuffix[kContactKinds] = {"_bead", "_vane", "_disc"};  // [ContactKind]
+// The per-kind columns, [ContactKind].
+constexpr Column kElastic[kContactKinds] = {Column::E_elastic_bead, Column::E_elastic_vane, Column::E_elastic_disc};
+constexpr Column kFriction[kContactKinds] = {Column::E_friction_bead, Column::E_friction_vane, Column::E_friction_disc};
+constexpr Column kDamping[kContactKinds] = {Column::E_damping_bead, Column::E_damping_vane, Column::E_damping_disc};
 
 void add(ProbeReading& sum, const ProbeReading& r) {
   sum.sum_tangential += r.sum_tangential;
@@ -33,15 +27,17 @@ void add(ProbeReading& sum, const ProbeReading& r) {
 }
 }  // namespace
 
-Recorder::Recorder(const Simulation& sim)
-    : steps_per_row_(steps_per(sim.params().series_interval, sim.derived().dt)),
-      steps_per_snapshot_(sim.params().snapshot_interval > 0.0
-                              ? steps_per(sim.params().snapshot_interval, sim.derived().dt)
-                              : 0),
-      bins_(static_cast<std::size_t>(sim.params().radial_bins)),
+Recorder::Recorder(const Simulation& sim, const MeasurementParams& measure)
+    : m_(measure),
+      steps_per_row_(steps_per(measure.series_interval, sim.derived().dt)),
+      steps_per_snapshot_(measure.snapshot_interval > 0.0 ? steps_per(measure.snapshot_interval, sim.derived().dt)
+                                                          : 0),
+      bins_(static_cast<std::size_t>(measure.radial_bins)),
       interval_pp_contacts_(bins_, 0.0),
-      interval_pp_sliding_(bins_, 0.0) {
-  for (const char* c : kColumns) series_.columns[c];
+      interval_pp_sliding_(bins_, 0.0),
+      step_pp_contacts_(bins_, 0),
+      step_pp_sliding_(bins_, 0) {
+  for (const char* c : kColumnNames) series_.columns[c];
   const std::size_t n = sim.beads().size();
   const double nan = std::numeric_limits<double>::quiet_NaN();
   was_left_.assign(n, 0);
@@ -73,18 +69,42 @@ void Recorder::observe(const Simulation& sim) {
   }
   gravity_work_.add(gravity_power(sim) * dt);
 
-  const ProbeReading probe = read_probe(sim);
+  const ProbeReading probe = read_probe(sim, m_);
   ++interval_steps_;
   add(interval_, probe);
   add(total_, probe);
+  count_pair_contacts(sim);
   for (std::size_t b = 0; b < bins_; ++b) {
-    interval_pp_contacts_[b] += static_cast<double>(t.pp_contacts[b]);
-    interval_pp_sliding_[b] += static_cast<double>(t.pp_sliding[b]);
+    interval_pp_contacts_[b] += static_cast<double>(step_pp_contacts_[b]);
+    interval_pp_sliding_[b] += static_cast<double>(step_pp_sliding_[b]);
   }
   record_exits(sim);
 
   if (sim.steps() % steps_per_row_ == 0) write_row(sim);
   if (steps_per_snapshot_ > 0 && sim.steps() % steps_per_snapshot_ == 0) write_snapshot(sim);
+}
+
+// The bead-bead contacts of the evaluation in radial bins of [0, Lp) along the vane (SPEC §4,
+// fig. 11), by the vane-frame x of the contact point (the midpoint of the two centres), and
+// those at the Coulomb limit.
+void Recorder::count_pair_contacts(const Simulation& sim) {
+  std::fill(step_pp_contacts_.begin(), step_pp_contacts_.end(), 0);
+  std::fill(step_pp_sliding_.begin(), step_pp_sliding_.end(), 0);
+  const double length = sim.params().length;
+  const long long bins = static_cast<long long>(bins_);
+  const double bins_per_metre = static_cast<double>(m_.radial_bins) / length;
+  const TurningFrame frame = sim.vane().frame(sim.time());
+  const std::vector<Vec3>& x = sim.beads().position;
+  const std::vector<BeadPair>& pairs = sim.neighbours().pairs();
+  sim.for_each_pair_contact([&](int q, bool sliding) {
+    const int i = pairs[q].i, j = pairs[q].j;
+    const double xc = 0.5 * (x[i] + x[j]).dot(frame.radial);  // contact point, vane-frame x
+    if (xc >= 0.0 && xc < length) {
+      const auto bin = std::min<long long>(static_cast<long long>(xc * bins_per_metre), bins - 1);
+      ++step_pp_contacts_[bin];
+      step_pp_sliding_[bin] += sliding;
+    }
+  });
 }
 
 void Recorder::record_exits(const Simulation& sim) {
@@ -118,8 +138,12 @@ void Recorder::finish(const Simulation& sim) {
 
 void Recorder::write_row(const Simulation& sim) {
   last_row_step_ = sim.steps();
-  // (at(), not []: a misspelt column is an error, not a new column)
-  auto put = [&](const std::string& name, double value) { series_.columns.at(name).push_back(value); };
+  double row[kColumnCount];
+  bool filled[kColumnCount] = {};
+  auto put = [&](Column c, double value) {
+    row[static_cast<int>(c)] = value;
+    filled[static_cast<int>(c)] = true;
+  };
   const double steps = static_cast<double>(interval_steps_);
   const KineticEnergy ke = kinetic_energy(sim);
   const TurningFrame frame = sim.vane().frame(sim.time());
@@ -129,42 +153,46 @@ void Recorder::write_row(const Simulation& sim) {
     x_sum += sim.beads().position[k].dot(frame.radial);
     on_vane += sim.touches_a_vane(k) ? 1 : 0;
   }
-  put("time", sim.time());
-  put("theta", sim.derived().omega * sim.time());
-  put("probe_sum_T", interval_.sum_tangential / steps);
-  put("probe_sum_N", interval_.sum_normal / steps);
-  put("probe_sum_Tx", interval_.sum_tangential_vector.x() / steps);
-  put("probe_sum_Tz", interval_.sum_tangential_vector.z() / steps);
-  put("probe_contacts", static_cast<double>(interval_.contacts) / steps);
-  put("probe_sum_T_all", interval_.sum_tangential_all / steps);
-  put("probe_sum_N_all", interval_.sum_normal_all / steps);
-  put("probe_contacts_all", static_cast<double>(interval_.contacts_all) / steps);
-  put("probe_sliding_ratio", interval_.sliding_ratio_beads > 0
+  put(Column::time, sim.time());
+  put(Column::theta, sim.derived().omega * sim.time());
+  put(Column::probe_sum_T, interval_.sum_tangential / steps);
+  put(Column::probe_sum_N, interval_.sum_normal / steps);
+  put(Column::probe_sum_Tx, interval_.sum_tangential_vector.x() / steps);
+  put(Column::probe_sum_Tz, interval_.sum_tangential_vector.z() / steps);
+  put(Column::probe_contacts, static_cast<double>(interval_.contacts) / steps);
+  put(Column::probe_sum_T_all, interval_.sum_tangential_all / steps);
+  put(Column::probe_sum_N_all, interval_.sum_normal_all / steps);
+  put(Column::probe_contacts_all, static_cast<double>(interval_.contacts_all) / steps);
+  put(Column::probe_sliding_ratio, interval_.sliding_ratio_beads > 0
                                  ? interval_.sum_sliding_ratio / static_cast<double>(interval_.sliding_ratio_beads)
                                  : std::numeric_limits<double>::quiet_NaN());
-  put("E_trans", ke.translational);
-  put("E_rot", ke.rotational);
+  put(Column::E_trans, ke.translational);
+  put(Column::E_rot, ke.rotational);
   double elastic = 0.0, friction = 0.0, damping = 0.0;
   for (int kind = 0; kind < kContactKinds; ++kind) {
     const KindLedger& l = ledger_[kind];
     const double e = sim.tally().kind[kind].elastic, f = l.friction;
     const double d = l.damping_before + l.damping_last_half + l.damping;
-    put(std::string("E_elastic") + kKindSuffix[kind], e);
-    put(std::string("E_friction") + kKindSuffix[kind], f);
-    put(std::string("E_damping") + kKindSuffix[kind], d);
+    put(kElastic[kind], e);
+    put(kFriction[kind], f);
+    put(kDamping[kind], d);
     elastic += e;
     friction += f;
     damping += d;
   }
-  put("E_elastic", elastic);
-  put("E_friction", friction);
-  put("E_damping", damping);
-  put("W_vane", ledger_[kBeadVane].wall_power.value() + ledger_[kBeadVane].wall_work);
-  put("W_disc", ledger_[kBeadDisc].wall_power.value() + ledger_[kBeadDisc].wall_work);
-  put("W_gravity", gravity_work_.value());
-  put("x_mean", x_sum / static_cast<double>(sim.beads().size()));
-  put("beads_on_vane", static_cast<double>(on_vane));
-  put("beads_left", static_cast<double>(beads_left_));
+  put(Column::E_elastic, elastic);
+  put(Column::E_friction, friction);
+  put(Column::E_damping, damping);
+  put(Column::W_vane, ledger_[kBeadVane].wall_power.value() + ledger_[kBeadVane].wall_work);
+  put(Column::W_disc, ledger_[kBeadDisc].wall_power.value() + ledger_[kBeadDisc].wall_work);
+  put(Column::W_gravity, gravity_work_.value());
+  put(Column::x_mean, x_sum / static_cast<double>(sim.beads().size()));
+  put(Column::beads_on_vane, static_cast<double>(on_vane));
+  put(Column::beads_left, static_cast<double>(beads_left_));
+  for (int c = 0; c < kColumnCount; ++c) {
+    if (!filled[c]) throw std::logic_error(std::string("series column ") + kColumnNames[c] + " not written");
+    series_.columns.at(kColumnNames[c]).push_back(row[c]);
+  }
   series_.pp_contacts.insert(series_.pp_contacts.end(), interval_pp_contacts_.begin(),
                              interval_pp_contacts_.end());
   series_.pp_sliding.insert(series_.pp_sliding.end(), interval_pp_sliding_.begin(),
@@ -201,6 +229,12 @@ double Recorder::mu_eff_mean() const {
 double Recorder::mu_eff_all_mean() const {
   return total_.sum_normal_all > 0.0 ? total_.sum_tangential_all / total_.sum_normal_all
                                      : std::numeric_limits<double>::quiet_NaN();
+}
+
+double Recorder::net_friction_mean() const {
+  const Vec3& t = total_.sum_tangential_vector;  // in the vane's plane: its x and z components
+  return total_.sum_normal > 0.0 ? std::hypot(t.x(), t.z()) / total_.sum_normal
+                                 : std::numeric_limits<double>::quiet_NaN();
 }
 
 double Recorder::sliding_ratio_mean() const {

@@ -12,8 +12,33 @@
 
 namespace vanedem {
 
+// The one-dimensional datasets of /series (docs/output-format.md), each named once, here: the
+// enum Column and the names both come from this list.
+#define VANEDEM_SERIES_COLUMNS(X)                                                              \
+  X(time) X(theta)                                                                             \
+  X(probe_sum_T) X(probe_sum_N) X(probe_sum_Tx) X(probe_sum_Tz) X(probe_contacts)              \
+  X(probe_sum_T_all) X(probe_sum_N_all) X(probe_contacts_all) X(probe_sliding_ratio)           \
+  X(E_trans) X(E_rot) X(E_elastic) X(E_friction) X(E_damping)                                  \
+  X(E_elastic_bead) X(E_elastic_vane) X(E_elastic_disc)                                        \
+  X(E_friction_bead) X(E_friction_vane) X(E_friction_disc)                                     \
+  X(E_damping_bead) X(E_damping_vane) X(E_damping_disc)                                        \
+  X(W_vane) X(W_disc) X(W_gravity) X(x_mean) X(beads_on_vane) X(beads_left)
+
+enum class Column : int {
+#define VANEDEM_COLUMN_ENUM(name) name,
+  VANEDEM_SERIES_COLUMNS(VANEDEM_COLUMN_ENUM)
+#undef VANEDEM_COLUMN_ENUM
+  count
+};
+inline constexpr int kColumnCount = static_cast<int>(Column::count);
+inline constexpr const char* kColumnNames[kColumnCount] = {
+#define VANEDEM_COLUMN_NAME(name) #name,
+    VANEDEM_SERIES_COLUMNS(VANEDEM_COLUMN_NAME)
+#undef VANEDEM_COLUMN_NAME
+};
+
 struct Series {
-  // One vector per /series dataset, in the order of the rows.
+  // One vector per /series dataset (kColumnNames), in the order of the rows.
   std::map<std::string, std::vector<double>> columns;
   std::vector<double> pp_contacts, pp_sliding;  // [row][bin], row-major
   std::size_t rows = 0;
@@ -38,7 +63,8 @@ struct Exits {
 
 class Recorder {
  public:
-  explicit Recorder(const Simulation& sim);
+  // What to record: the probe's box, the intervals and the radial bins ([probe], [output]).
+  Recorder(const Simulation& sim, const MeasurementParams& measure);
   void observe(const Simulation& sim);  // after every step (and once at t = 0)
   void finish(const Simulation& sim);   // at the end: a last row if the last step was not one
 
@@ -47,13 +73,16 @@ class Recorder {
   const Exits& exits() const { return exits_; }
   double mu_eff_mean() const;         // sum_steps sum|T| / sum_steps sum N, pressing contacts (SPEC §4)
   double mu_eff_all_mean() const;     // the same over every contact in the probe
+  double net_friction_mean() const;   // |sum_steps sum T| / sum_steps sum N, pressing contacts
   double sliding_ratio_mean() const;  // mean over (step, bead) pairs in the probe
   long long beads_left() const { return beads_left_; }
 
  private:
   void write_row(const Simulation& sim);
+  void count_pair_contacts(const Simulation& sim);  // the radial bins of one evaluation
   void write_snapshot(const Simulation& sim);
 
+  MeasurementParams m_;
   long long last_row_step_ = -1;
   long long steps_per_row_, steps_per_snapshot_;
   std::size_t bins_;
@@ -77,6 +106,7 @@ class Recorder {
   long long interval_steps_ = 0;
   ProbeReading interval_;  // sums over the interval's steps
   std::vector<double> interval_pp_contacts_, interval_pp_sliding_;
+  std::vector<long long> step_pp_contacts_, step_pp_sliding_;  // of one evaluation
   // run accumulators
   ProbeReading total_;
   long long beads_left_ = 0;
