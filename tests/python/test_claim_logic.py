@@ -37,7 +37,8 @@ def test_c1_fails_without_saturation(fig08_runs):
                                                   for k, v in r.overrides)), d)
                   for r, d in fig08_runs if r.value("run.rotations") is False]
     v = claims.check_c1(relabelled)
-    assert not v.holds and not v.parts["slope above μ* below 0.2 (saturation)"]
+    # no saturation: the slope above the knee stays near 1 (the check asks it below 0.2)
+    assert not v.holds and v.numbers.slope_above > 0.2
 
 
 def test_net_saturation_finds_the_knee_put_in(fig08_runs):
