@@ -66,10 +66,10 @@ void Simulation::step() {
                                             d_.inertia, p_.rotations, {range_start_, threads_});
   // how far a bead can have moved: |dt v| <= sqrt(3) dt max|v_c|, with room for the rounding of
   // x + dt v (under 2^-53 |x|, 1.1e-14 m within 100 m of the origin)
-  moved_ = std::sqrt(3.0) * d_.dt * fastest * (1.0 + 1e-12) + 2e-14;
+  const double moved = std::sqrt(3.0) * d_.dt * fastest * (1.0 + 1e-12) + 2e-14;
   ++steps_;
   time_ = static_cast<double>(steps_) * d_.dt;
-  compute_forces();
+  compute_forces(moved);
   apply_impulses();
   const long bad = kick_and_check(beads_, force_, torque_, h, d_.mass, d_.inertia, p_.rotations, {range_start_, threads_});
   if (bad >= 0) blow_up(static_cast<int>(bad), "has a velocity or spin that is not finite");
@@ -133,8 +133,8 @@ void Simulation::gravity_forces(int first, int last) {
 // a bead of a later range is put aside and added by that range's thread once all are done with
 // the pairs, so that no two threads write the same bead and the sums do not depend on timing.
 // With one thread this is the plain sequential loop.
-void Simulation::compute_forces() {
-  neighbours_.update(beads_.position, time_, moved_);
+void Simulation::compute_forces(double moved) {
+  neighbours_.update(beads_.position, time_, moved);
   const int n = static_cast<int>(beads_.size());
   const int ranges = threads_;
   const long work = static_cast<long>(neighbours_.pairs().size()) + n;
@@ -179,17 +179,7 @@ void Simulation::compute_forces() {
     for (std::size_t v = 0; v < on_vane_.size(); ++v)
       on_vane_[v].insert(on_vane_[v].end(), part.on_vane[v].begin(), part.on_vane[v].end());
     left_count_ += part.newly_left;
-    for (int kind = 0; kind < kContactKinds; ++kind) {
-      ContactEnergies& e = tally_.kind[kind];
-      const ContactEnergies& pe = part.energy[kind];
-      e.friction += pe.friction;
-      e.damping_power += pe.damping_power;
-      e.damping_power_before += pe.damping_power_before;
-      e.damping += pe.damping;
-      e.elastic += pe.elastic;
-      e.wall_power += pe.wall_power;
-      e.wall_work += pe.wall_work;
-    }
+    for (int kind = 0; kind < kContactKinds; ++kind) tally_.kind[kind] += part.energy[kind];
     max_overlap_ = std::max(max_overlap_, part.max_overlap);
   }
   for (int r = 0; r < ranges; ++r)

@@ -4,6 +4,7 @@
 // recorder.hpp) read what it exposes after each step, the contacts' records included, and never
 // change it.
 #include <cstdint>
+#include <limits>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -55,6 +56,16 @@ struct ContactEnergies {
   double elastic = 0.0;        // J: held in the springs now
   double wall_power = 0.0;     // W: power of the walls (vanes, disc) on the beads, F.(Omega x r_c), now
   double wall_work = 0.0;      // J: the walls' work of the partial steps
+  ContactEnergies& operator+=(const ContactEnergies& o) {
+    friction += o.friction;
+    damping_power += o.damping_power;
+    damping_power_before += o.damping_power_before;
+    damping += o.damping;
+    elastic += o.elastic;
+    wall_power += o.wall_power;
+    wall_work += o.wall_work;
+    return *this;
+  }
 };
 
 // What one force evaluation produced besides the forces.
@@ -172,7 +183,8 @@ class Simulation {
     void reset(double overlap_so_far);
     void fail(int bead, std::string what);
   };
-  void compute_forces();
+  // moved: m, a bound on how far any bead moved since the last evaluation (NeighbourList::update)
+  void compute_forces(double moved = std::numeric_limits<double>::infinity());
   void gravity_forces(int first, int last);  // beads [first, last): F = m g, torque 0
   void pair_forces(int first, int last, ThreadPart& part);  // the pairs of beads [first, last)
   void release_pair(int q, ThreadPart& part);  // listed pair q stopped touching in this step
@@ -203,7 +215,6 @@ class Simulation {
   Beads beads_;
   std::vector<Vec3> force_, torque_;
   std::vector<Vec3> predicted_velocity_;  // at the time of the force evaluation (integrator.hpp)
-  double moved_ = std::numeric_limits<double>::infinity();  // m, a bound on any bead's move in the last step
   std::vector<WallContact> wall_;          // [bead * vane count + vane]
   std::vector<WallContact> disc_contact_;  // [bead]
   std::vector<char> left_;
