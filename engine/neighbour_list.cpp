@@ -39,10 +39,19 @@ NeighbourList::NeighbourList(double radius, double skin, double omega, int threa
 // displacements may be measured in any frame, and the list is kept while they are small in
 // either of two: the lab frame (beads flying free) or the frame turning with the vanes at
 // omega about +z (beads carried by a vane, whose lab speed is mostly the vane's).
+//
+// The bounds on how far the beads moved spare most of the looks. Right after a build no bead
+// has moved: the list cannot be stale before the bounds add up to half the skin. A look that
+// keeps the list finds the lab-frame sum S of the two largest displacements; as no bead moves
+// farther than the bounds' sum m since, no two beads' lab displacements add up to more than
+// S + 2 m, and the list cannot be stale (which needs that sum over the skin in both frames)
+// before m reaches (skin - S) / 2. The next look waits till then: the list is rebuilt at the
+// same step as if the positions were looked at every step. (The turning frame gives no such
+// room: a bound on the beads' speeds in it is not known.)
 bool NeighbourList::update(const std::vector<Vec3>& positions, double time, double moved) {
   bool rebuild = built_at_.size() != positions.size();
-  moved_since_build_ += moved;
-  if (!rebuild && 2.0 * moved_since_build_ < skin_) return false;
+  moved_since_look_ += moved;
+  if (!rebuild && moved_since_look_ < room_) return false;
   if (!rebuild) {
     // the rotation about z from the build's time to now, undone: x' = Rz(-angle) x
     const double angle = omega_ * (time - built_time_), c = std::cos(angle), s = std::sin(angle);
@@ -63,12 +72,17 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time, doub
       for (const double d2 : {lab[t].first, lab[t].second}) lab_all.add(d2);
       for (const double d2 : {turning[t].first, turning[t].second}) turning_all.add(d2);
     }
-    rebuild = lab_all.sum() > skin_ && turning_all.sum() > skin_;
+    const double lab_sum = lab_all.sum();
+    rebuild = lab_sum > skin_ && turning_all.sum() > skin_;
+    // (less a margin far above the rounding of S, 1e-16 of it, so that the room is never more)
+    room_ = lab_sum < skin_ ? std::max(0.0, 0.5 * (skin_ - lab_sum) - 1e-9 * skin_) : 0.0;
+    moved_since_look_ = 0.0;
   }
   if (rebuild) {
     build(positions);
     built_time_ = time;
-    moved_since_build_ = 0.0;
+    moved_since_look_ = 0.0;
+    room_ = 0.5 * skin_;
   }
   return rebuild;
 }

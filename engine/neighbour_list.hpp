@@ -38,6 +38,8 @@ class NeighbourList {
   // Rebuilds the list if needed; returns true if it did. moved: m, a bound on how far any bead
   // moved since the last call (infinity: not known); while the bounds' sum since the build is
   // under half the skin, no two beads can have closed it, and the positions are not looked at.
+  // Nor are they while the bounds' sum since the last look is under half the room the lab-frame
+  // displacements left then (see update).
   bool update(const std::vector<Vec3>& positions, double time,  // time: s
               double moved = std::numeric_limits<double>::infinity());
   const std::vector<BeadPair>& pairs() const { return pairs_; }
@@ -55,7 +57,8 @@ class NeighbourList {
   void build(const std::vector<Vec3>& positions);
   std::size_t slot(std::uint64_t key) const;  // the table slot of a cell key (or the empty slot for it)
   double cutoff_, skin_, cell_size_;  // m
-  double moved_since_build_ = std::numeric_limits<double>::infinity();  // m, the sum of update's bounds
+  double moved_since_look_ = 0.0;  // m, the sum of update's bounds since the positions were looked at
+  double room_ = 0.0;  // m, how far the bounds may add up from that look before the list can be stale
   double omega_;  // rad/s
   double built_time_ = 0.0;  // s, the time of the last build
   std::vector<BeadPair> pairs_;
