@@ -40,6 +40,7 @@ add_library(vanedem_physics STATIC
   engine/params.cpp
   engine/packing.cpp
   engine/neighbour_list.cpp
+  engine/integrator.cpp
   engine/simulation.cpp
 )
 target_include_directories(vanedem_physics PUBLIC engine)

@@ -17,35 +17,17 @@ inline const double* flat(const std::vector<Vec3>& v) { return v.empty() ? nullp
 static_assert(sizeof(Vec3) == 3 * sizeof(double), "Vec3 must be three packed doubles");
 
 // The loops of the two half steps over elements [begin, end) of the flat arrays (distinct arrays:
-// __restrict lets them vectorise; begin is a multiple of 3).
+// __restrict lets them vectorise; begin is a multiple of 3), in integrator.cpp: built for AVX2 as
+// well as for the baseline x86-64 (SSE2), the one the processor has chosen when the program
+// loads. Each element's operations are the same in both (no fused multiply-add), so the results
+// are bit for bit the same on every x86-64 processor.
 // Returns the largest |v| of a component over the drift (m/s), for the neighbour list's bound on
 // how far the beads moved (NeighbourList::update).
-inline double kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
-                                      const double* __restrict f, double a, double dt, long begin, long end) {
-  double fastest = 0.0;
-#pragma omp simd reduction(max : fastest)
-  for (long k = begin; k < end; ++k) {
-    const double dv = a * f[k];
-    v[k] += dv;
-    x[k] += dt * v[k];
-    pv[k] = v[k] + dv;
-    fastest = std::max(fastest, std::abs(v[k]));
-  }
-  return fastest;
-}
-inline void kick_spin_part(double* __restrict w, const double* __restrict t, double c, long begin, long end) {
-  for (long k = begin; k < end; ++k) w[k] += c * t[k];
-}
-inline double kick_part(double* __restrict v, const double* __restrict f, double a, long begin, long end) {
-  double sum = 0.0;  // of squares: only whether it is finite matters, so its order may change, and
-                     // the loop vectorises (without the pragma, one long chain of additions)
-#pragma omp simd reduction(+ : sum)
-  for (long k = begin; k < end; ++k) {
-    v[k] += a * f[k];
-    sum += v[k] * v[k];
-  }
-  return sum;
-}
+double kick_drift_predict_part(double* __restrict v, double* __restrict x, double* __restrict pv,
+                               const double* __restrict f, double a, double dt, long begin, long end);
+void kick_spin_part(double* __restrict w, const double* __restrict t, double c, long begin, long end);
+// Returns the sum of the squares of the new v (only whether it is finite matters).
+double kick_part(double* __restrict v, const double* __restrict f, double a, long begin, long end);
 
 // How the beads are shared among threads: thread t of a team takes the ranges t, t + team, ...
 // of beads [start[r], start[r+1]) (those of the force loop, so that each thread moves the beads
