@@ -53,6 +53,7 @@ bool NeighbourList::update(const std::vector<Vec3>& positions, double time, doub
   moved_since_look_ += moved;
   if (!rebuild && moved_since_look_ < room_) return false;
   if (!rebuild) {
+    ++looks_;
     // the rotation about z from the build's time to now, undone: x' = Rz(-angle) x
     const double angle = omega_ * (time - built_time_), c = std::cos(angle), s = std::sin(angle);
     const long n = static_cast<long>(positions.size());

@@ -50,6 +50,7 @@ class NeighbourList {
   std::vector<PairHistory>& history() { return history_; }
   const std::vector<PairHistory>& history() const { return history_; }
   long long builds() const { return builds_; }
+  long long looks() const { return looks_; }  // the updates that looked at the positions
   // The pairs of bead i are pairs()[first_pair(i) .. first_pair(i + 1)).
   int first_pair(int i) const { return pair_start_[i]; }
 
@@ -84,7 +85,7 @@ class NeighbourList {
   std::vector<std::size_t> bead_slot_;  // [bead]: its cell's slot
   std::vector<std::size_t> cells_in_order_;  // the occupied slots, in the order of their first bead
   std::size_t mask_ = 0;
-  long long builds_ = 0;
+  long long builds_ = 0, looks_ = 0;
 };
 
 }  // namespace vanedem

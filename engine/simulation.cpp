@@ -17,6 +17,8 @@ constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (a speed se
 // at the box's far edge, 4.9 m/s, already compresses 0.57 v sqrt(m/Kn) = 4.8 % of R). An
 // unstable step grows the overlap without bound, so 25 % separates the two.
 constexpr double kBlowUpOverlap = 0.25;
+// (added to the candidates' distances: far above the rounding of a distance, 1e-16 of it)
+constexpr double kVaneCandidateMargin = 1e-9;  // m
 }  // namespace
 
 Simulation::Simulation(const PhysicsParams& params, Beads beads, int threads)
@@ -49,7 +51,11 @@ Simulation::Simulation(const PhysicsParams& params, Beads beads, int threads)
   wall_law_ = d_.wall_law;
   disc_law_ = d_.disc_law;
   on_vane_.resize(vane_.count);
-  for (ThreadPart& part : parts_) part.on_vane.resize(vane_.count);
+  vane_candidates_.near.resize(vane_.count);
+  for (ThreadPart& part : parts_) {
+    part.on_vane.resize(vane_.count);
+    part.near_candidates.resize(vane_.count);
+  }
   try {
     compute_forces();
   } catch (const BlowUp& e) {  // not a blow-up: the initial state is impossible
@@ -135,6 +141,16 @@ void Simulation::gravity_forces(int first, int last) {
 // With one thread this is the plain sequential loop.
 void Simulation::compute_forces(double moved) {
   neighbours_.update(beads_.position, time_, moved);
+  // A bead's distance to a vane's plane, x.n, moves by at most |dx| + |x_h| |dn| in a step: its
+  // move, and the normal's turn, |dn| <= |Omega| dt, times the bead's distance from the axis,
+  // |x_h|, under rho_max + s until the next pass (rho_max: the largest at the last pass; s: the
+  // slack, more than any bead moved since). Its distance to an edge moves by at most |dx|.
+  // (Not a number: a pass.)
+  VaneCandidates& vc = vane_candidates_;
+  const double slack = vane_candidate_slack_ * p_.radius;
+  vc.moved_since_pass += moved + std::abs(vane_.omega) * (vc.axis_distance + slack) * d_.dt;
+  vc.pass = !(vc.moved_since_pass <= slack);
+  if (vc.pass) vc.moved_since_pass = 0.0;
   const int n = static_cast<int>(beads_.size());
   const int ranges = threads_;
   const long work = static_cast<long>(neighbours_.pairs().size()) + n;
@@ -172,6 +188,7 @@ void Simulation::compute_forces(double moved) {
       if (disc_.enabled) disc_forces(first, last, part);
     }
   });
+  if (vc.pass) gather_vane_candidates();
   for (ContactEnergies& e : tally_.kind) e = ContactEnergies{};
   for (auto& list : on_vane_) list.clear();
   for (int r = 0; r < ranges; ++r) {
@@ -184,6 +201,21 @@ void Simulation::compute_forces(double moved) {
   }
   for (int r = 0; r < ranges; ++r)
     if (parts_[r].bad_bead >= 0) blow_up(parts_[r].bad_bead, parts_[r].bad_what);
+}
+
+// The candidates of the ranges' passes, in the order of the ranges (so in increasing order).
+void Simulation::gather_vane_candidates() {
+  VaneCandidates& vc = vane_candidates_;
+  for (auto& list : vc.near) list.clear();
+  vc.edge.clear();
+  double axis_distance2 = 0.0;
+  for (const ThreadPart& part : parts_) {
+    axis_distance2 = std::max(axis_distance2, part.axis_distance2);
+    for (std::size_t v = 0; v < vc.near.size(); ++v)
+      vc.near[v].insert(vc.near[v].end(), part.near_candidates[v].begin(), part.near_candidates[v].end());
+    vc.edge.insert(vc.edge.end(), part.edge_candidates.begin(), part.edge_candidates.end());
+  }
+  vc.axis_distance = std::sqrt(axis_distance2) * (1.0 + 1e-12);  // (rounded up)
 }
 
 // In three loops: the listed pairs that touch are picked out first (a short loop over all of
@@ -481,6 +513,13 @@ void Simulation::release_wall(int k, const WallPlane& plane_before, const Contac
 // Only the beads within R of a vane's plane, on its pushing side, are looked at further; the
 // contacts that opened are those of the last evaluation's list that are not in this one. A bead
 // beyond the vanes (Vane::beyond) has left them for good and touches none.
+//
+// Which beads are within R of a plane, and which have just gone beyond the vanes, is found among
+// the candidates of the last pass over all beads (VaneCandidates), or in a pass. At a pass, the
+// candidates are the beads not yet gone whose distance to a plane is within the slack s of
+// [0, R), or whose distance to the vanes' edges is under s: until the bound on how far those
+// distances moved since reaches s, no other bead can be near a plane or beyond the edges, and
+// the beads found are the same as in a pass.
 void Simulation::vane_forces(int first, int last, ThreadPart& part) {
   const double R = p_.radius, dt = d_.dt;
   const bool initial = steps_ == 0;
@@ -494,6 +533,47 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     const auto stay = vane_.stay_margins(x_lab);
     return std::array<double, 8>{touch[0], touch[1], touch[2], touch[3], touch[4], stay[0], stay[1], stay[2]};
   };
+  const VaneCandidates& vc = vane_candidates_;
+  const double slack = vane_candidate_slack_ * R + kVaneCandidateMargin;
+  // The candidates of the last pass in [first, last).
+  auto in_range = [&](const std::vector<int>& list) {
+    const auto b = std::lower_bound(list.begin(), list.end(), first);
+    return std::make_pair(b, std::lower_bound(b, list.end(), last));
+  };
+  std::vector<int>& leaving = part.leaving;
+  leaving.resize(static_cast<std::size_t>(last - first));
+  int* __restrict gone = leaving.data();
+  int gone_count = 0;
+  // The beads that have just left the vanes (beyond: | rather than ||, no branch, as below).
+  if (vc.pass) {
+    std::vector<int>& edge = part.edge_candidates;
+    edge.resize(static_cast<std::size_t>(last - first));
+    int* __restrict candidate = edge.data();
+    int candidates = 0;
+    double axis_distance2 = 0.0;
+    const double length2 = vane_.length * vane_.length, z_low = vane_.z_min * vane_.cos_pitch,
+                 z_high = vane_.z_max * vane_.cos_pitch;
+    for (int k = first; k < last; ++k) {
+      gone[gone_count] = k;
+      gone_count += !left[k] & vane_.beyond(x[k]);
+      // (within s of the tips' radius, rho > L - s, without a square root: L^2 - rho^2 <
+      // s (2 L + s), which takes in a few beads more)
+      const double rho2 = x[k].x() * x[k].x() + x[k].y() * x[k].y();
+      candidate[candidates] = k;
+      candidates += (!left[k]) & ((length2 - rho2 < slack * (2.0 * vane_.length + slack)) |
+                                  (x[k].z() - z_low < slack) | (z_high - x[k].z() < slack));
+      axis_distance2 = std::max(axis_distance2, left[k] ? 0.0 : rho2);
+    }
+    edge.resize(static_cast<std::size_t>(candidates));
+    part.axis_distance2 = axis_distance2;
+  } else {
+    const auto [b, e] = in_range(vc.edge);
+    for (auto c = b; c != e; ++c) {
+      gone[gone_count] = *c;
+      gone_count += !left[*c] & vane_.beyond(x[*c]);
+    }
+  }
+  leaving.resize(static_cast<std::size_t>(gone_count));
   for (int v = 0; v < count; ++v) {
     const TurningFrame blade = vane_.blade(v, time_), blade_before = vane_.blade(v, time_ - dt);
     const WallPlane plane = turning_plane(blade, 0.0);
@@ -504,22 +584,27 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     near.resize(static_cast<std::size_t>(last - first));
     int* __restrict picked = near.data();
     int near_count = 0;
-    // The pass over vane 0 also picks the beads that have just left the vanes.
-    const bool find_leaving = v == 0;
-    std::vector<int>& leaving = part.leaving;
-    if (find_leaving) leaving.resize(static_cast<std::size_t>(last - first));
-    int* __restrict gone = leaving.data();
-    int gone_count = 0;
-    for (int k = first; k < last; ++k) {
-      const double distance = x[k].dot(blade.normal);
-      picked[near_count] = k;
-      near_count += (distance >= 0.0) & (distance < R) & !left[k];
-      if (find_leaving) {
-        gone[gone_count] = k;
-        gone_count += !left[k] & vane_.beyond(x[k]);
+    if (vc.pass) {
+      std::vector<int>& near_candidates = part.near_candidates[v];
+      near_candidates.resize(static_cast<std::size_t>(last - first));
+      int* __restrict candidate = near_candidates.data();
+      int candidates = 0;
+      for (int k = first; k < last; ++k) {
+        const double distance = x[k].dot(blade.normal);
+        picked[near_count] = k;
+        near_count += (distance >= 0.0) & (distance < R) & !left[k];
+        candidate[candidates] = k;
+        candidates += (distance >= -slack) & (distance < R + slack) & !left[k];
+      }
+      near_candidates.resize(static_cast<std::size_t>(candidates));
+    } else {
+      const auto [b, e] = in_range(vc.near[v]);
+      for (auto c = b; c != e; ++c) {
+        const double distance = x[*c].dot(blade.normal);
+        picked[near_count] = *c;
+        near_count += (distance >= 0.0) & (distance < R) & !left[*c];
       }
     }
-    if (find_leaving) leaving.resize(static_cast<std::size_t>(gone_count));
     // The beads touching the vane: their contacts' geometry, then their law (wall_geometry).
     std::vector<WallGeometry>& touching = part.wall_geometry;
     touching.clear();

@@ -117,6 +117,10 @@ class Simulation {
       for (int s = 0; s < part.pair_count; ++s) f(part.touching_pairs[s], part.pair_sliding[s] != 0);
   }
   const NeighbourList& neighbours() const { return neighbours_; }
+  // How far, in bead radii, the distances to the vanes' planes and edges may move between two of
+  // vane_forces' passes over all beads (VaneCandidates): a speed setting with no effect on the
+  // results (0: a pass at every evaluation; tests/cpp/test_determinism.cpp shows both the same).
+  void set_vane_candidate_slack(double radii) { vane_candidate_slack_ = radii; }
   double max_overlap() const { return max_overlap_; }  // m, largest overlap seen so far
   int threads() const { return threads_; }
 
@@ -173,6 +177,11 @@ class Simulation {
     int pair_count = 0;
     std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
     std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch)
+    // at a pass over all beads, the range's beads that may come near vane v's plane, or leave
+    // the vanes, before the next one (VaneCandidates)
+    std::vector<std::vector<int>> near_candidates;  // [vane]
+    std::vector<int> edge_candidates;
+    double axis_distance2;  // m^2: the largest x^2 + y^2 of the range's beads not yet gone
     std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
     std::vector<WallGeometry> wall_geometry;  // the beads touching a vane (vane_forces' scratch)
     std::vector<int> pair_onsets;  // the touching pairs (index into pair_states) that began touching
@@ -205,6 +214,7 @@ class Simulation {
   void release_wall(int k, const WallPlane& plane_before, const ContactParams& law, ContactKind kind,
                     WallContact& wc, ThreadPart& part, double fraction, bool natural);
   void apply_impulses();
+  void gather_vane_candidates();
   [[noreturn]] void blow_up(int bead, const std::string& what) const;
 
   PhysicsParams p_;
@@ -220,6 +230,25 @@ class Simulation {
   std::vector<char> left_;
   long long left_count_ = 0;
   std::vector<std::vector<int>> on_vane_;  // [vane]: the beads touching it, in increasing order
+  // Which beads vane_forces looks at. Only a bead near a vane's plane can touch it, and only one
+  // near the vanes' edges (their tips' radius, their vertical extent) can leave them. Every bead
+  // is looked at in a pass over all; the beads that may come that near before the next pass are
+  // then the only ones looked at, until the beads' moves since the pass (Simulation::step's
+  // bound), and the planes' turn, may have brought another one near (simulation.cpp).
+  struct VaneCandidates {
+    bool pass = true;  // at this evaluation: look at every bead
+    // m, a bound on how far any distance to a plane or edge moved since the pass (infinite: the
+    // candidates are not known, as before the first evaluation)
+    double moved_since_pass = std::numeric_limits<double>::infinity();
+    std::vector<std::vector<int>> near;  // [vane]: in increasing order
+    std::vector<int> edge;               // in increasing order
+    double axis_distance = 0.0;  // m, the largest distance from the axis of the beads not yet gone
+  };
+  VaneCandidates vane_candidates_;
+  // R, how far the distances may move between two passes (set_vane_candidate_slack); the beads
+  // looked at between passes are those within it of touching a vane or of leaving the vanes at
+  // the pass (a few per cent of the paper's beads: the passes, every ~10 steps there, cost more)
+  double vane_candidate_slack_ = 0.25;
   NeighbourList neighbours_;
   ContactParams pair_law_, wall_law_, disc_law_;
   StepTally tally_;

@@ -174,3 +174,35 @@ TEST(NeighbourList, SkipsTheCheckWhileTheBoundedMovesCannotCloseTheSkin) {
   EXPECT_FALSE(list.update(x, 0.0, 0.19 * R));  // 2 x 0.19 R < 0.4 R: not looked at
   EXPECT_TRUE(list.update(x, 0.0, 0.02 * R));   // 2 x 0.21 R > 0.4 R: looked at, rebuilt
 }
+
+// After a look that keeps the list, the next one waits until the bounds since could have used
+// the room the lab-frame displacements left: the rebuilds are at the very steps of a list that
+// looks at every step (told nothing of the moves), and it looks far less often. Beads in random
+// walks of random speeds, so that the two largest displacements wander; the bound each step is
+// the largest move, as Simulation::step gives it.
+TEST(NeighbourList, LooksAgainOnlyOnceTheRoomLeftCanBeUsed) {
+  const double R = 0.003, skin = 0.8 * R;
+  std::mt19937 rng(11);
+  std::uniform_real_distribution<double> box(-0.05, 0.05), unit(-1.0, 1.0), speed(0.0, 1.0);
+  std::vector<Vec3> x(800), v(800);
+  for (auto& p : x) p = Vec3(box(rng), box(rng), 0.3 * box(rng));
+  NeighbourList bounded(R, skin), every_step(R, skin);
+  std::vector<int> bounded_builds, every_step_builds;
+  for (int step = 0; step < 400; ++step) {
+    double moved = std::numeric_limits<double>::infinity();
+    if (step > 0) {
+      moved = 0.0;
+      for (std::size_t k = 0; k < x.size(); ++k) {
+        if (step % 25 == 0) v[k] = 0.02 * R * std::pow(speed(rng), 4) * Vec3(unit(rng), unit(rng), unit(rng));
+        x[k] += v[k];
+        moved = std::max(moved, v[k].norm());
+      }
+    }
+    if (bounded.update(x, 0.0, moved)) bounded_builds.push_back(step);
+    if (every_step.update(x, 0.0)) every_step_builds.push_back(step);
+  }
+  EXPECT_EQ(bounded_builds, every_step_builds);
+  ASSERT_GT(every_step_builds.size(), 3u);  // the walks rebuilt the list several times
+  EXPECT_EQ(every_step.looks(), 399);  // every update but the first, which builds the list
+  EXPECT_LT(bounded.looks(), every_step.looks() / 2) << bounded.looks() << " looks, " << every_step_builds.size() << " builds";
+}
