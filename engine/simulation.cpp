@@ -540,9 +540,12 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     const auto b = std::lower_bound(list.begin(), list.end(), first);
     return std::make_pair(b, std::lower_bound(b, list.end(), last));
   };
-  std::vector<int>& leaving = part.leaving;
-  leaving.resize(static_cast<std::size_t>(last - first));
-  int* __restrict gone = leaving.data();
+  // Scratch room for n bead indices (grown, never shrunk: a vector grown again would fill it)
+  auto room = [](std::vector<int>& scratch, int n) {
+    if (scratch.size() < static_cast<std::size_t>(n)) scratch.resize(static_cast<std::size_t>(n));
+    return scratch.data();
+  };
+  int* __restrict gone = room(part.leaving, last - first);
   int gone_count = 0;
   // The beads that have just left the vanes (beyond: | rather than ||, no branch, as below).
   if (vc.pass) {
@@ -573,16 +576,13 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
       gone_count += !left[*c] & vane_.beyond(x[*c]);
     }
   }
-  leaving.resize(static_cast<std::size_t>(gone_count));
   for (int v = 0; v < count; ++v) {
     const TurningFrame blade = vane_.blade(v, time_), blade_before = vane_.blade(v, time_ - dt);
     const WallPlane plane = turning_plane(blade, 0.0);
     std::vector<int>& now = part.on_vane[v];
     // The beads near the plane picked out first, without a branch (which would often be
     // mispredicted: near and far beads alternate).
-    std::vector<int>& near = part.near_vane;
-    near.resize(static_cast<std::size_t>(last - first));
-    int* __restrict picked = near.data();
+    int* __restrict picked = room(part.near_vane, last - first);
     int near_count = 0;
     if (vc.pass) {
       std::vector<int>& near_candidates = part.near_candidates[v];
@@ -639,10 +639,8 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
                    end.fraction, end.margin == 0);
     }
   }
-  for (const int k : part.leaving) {  // beyond the vanes for good
-    left_[k] = 1;
-    ++part.newly_left;
-  }
+  for (int s = 0; s < gone_count; ++s) left_[part.leaving[s]] = 1;  // beyond the vanes for good
+  part.newly_left += gone_count;
 }
 
 void Simulation::disc_forces(int first, int last, ThreadPart& part) {

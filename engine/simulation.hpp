@@ -176,7 +176,8 @@ class Simulation {
                                              // char store may alias the loop's other data)
     int pair_count = 0;
     std::vector<int> near_vane;  // the beads near a vane's plane (vane_forces' scratch)
-    std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch)
+    std::vector<int> leaving;    // the beads that have just left the vanes (vane_forces' scratch,
+                                 // its first ones)
     // at a pass over all beads, the range's beads that may come near vane v's plane, or leave
     // the vanes, before the next one (VaneCandidates)
     std::vector<std::vector<int>> near_candidates;  // [vane]
