@@ -1,6 +1,7 @@
 #pragma once
 // Kinetic energies of the beads, lab frame (paper Eq. 9), in J.
 #include "simulation.hpp"
+#include "state_io.hpp"
 #include "threads.hpp"
 
 namespace vanedem {
@@ -51,6 +52,19 @@ class TrapezoidSum {
     ++count_;
   }
   double value() const { return count_ == 0 ? 0.0 : sum_ - 0.5 * first_ - 0.5 * last_; }
+  // For a checkpoint (state_io.hpp).
+  void save_state(StateWriter& out) const {
+    out.value(sum_);
+    out.value(first_);
+    out.value(last_);
+    out.value(count_);
+  }
+  void restore_state(StateReader& in) {
+    in.value(sum_);
+    in.value(first_);
+    in.value(last_);
+    in.value(count_);
+  }
 
  private:
   double sum_ = 0.0, first_ = 0.0, last_ = 0.0;

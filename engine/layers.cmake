@@ -8,7 +8,7 @@
 #   io           the experiment files (toml11), the HDF5 and XDMF files, the commands
 #
 #   cmake -DSRC=<source dir> -P engine/layers.cmake
-set(PHYSICS beads.hpp cell_key.hpp contact_law.hpp errors.hpp integrator.hpp neighbour_list.hpp
+set(PHYSICS beads.hpp cell_key.hpp contact_law.hpp errors.hpp integrator.hpp neighbour_list.hpp state_io.hpp
     neighbour_list.cpp packing.hpp packing.cpp params.hpp params.cpp partial_step.hpp
     simulation.hpp simulation.cpp threads.hpp vane.hpp vec3.hpp)
 set(MEASUREMENT energy.hpp layer.hpp probe.hpp recorder.hpp recorder.cpp)

@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "cell_key.hpp"
+#include "state_io.hpp"
 #include "threads.hpp"
 
 namespace vanedem {
@@ -221,6 +222,31 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
         }
     }
   });
+}
+
+// The checkpoint's part of the list (the header says what is in it).
+void NeighbourList::save_state(StateWriter& out) const {
+  out.value(moved_since_build_);
+  out.value(built_time_);
+  out.value(builds_);
+  out.array(pairs_);
+  out.array(touching_);
+  out.array(history_);
+  out.array(pair_start_);
+  out.array(built_at_);
+}
+
+void NeighbourList::restore_state(StateReader& in) {
+  in.value(moved_since_build_);
+  in.value(built_time_);
+  in.value(builds_);
+  in.array(pairs_);
+  in.array_of(touching_, pairs_.size(), "pair flags");
+  in.array_of(history_, pairs_.size(), "pair histories");
+  in.array(pair_start_);
+  in.array(built_at_);
+  if (pair_start_.empty() || pair_start_.back() != static_cast<int>(pairs_.size()))
+    throw std::runtime_error("the state's neighbour list is inconsistent");
 }
 
 }  // namespace vanedem

@@ -18,6 +18,9 @@
 
 namespace vanedem {
 
+class StateWriter;
+class StateReader;
+
 struct BeadPair {
   int i, j;  // i < j (the list holds each pair once, ordered by (i, j))
 };
@@ -50,6 +53,11 @@ class NeighbourList {
   long long builds() const { return builds_; }
   // The pairs of bead i are pairs()[first_pair(i) .. first_pair(i + 1)).
   int first_pair(int i) const { return pair_start_[i]; }
+  // The list's part of a checkpoint (state_io.hpp): the pairs, their histories, the positions and
+  // time of the last build and the movement since; what the next update and build depend on. The
+  // cell grid is not in it: every build makes it again from the positions.
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   void build(const std::vector<Vec3>& positions);

@@ -37,19 +37,24 @@ inline constexpr const char* kColumnNames[kColumnCount] = {
 #undef VANEDEM_COLUMN_NAME
 };
 
+// The rows not yet written to the output (Recorder::clear_written): rows [first, first + rows)
+// of the run's series.
 struct Series {
   // One vector per /series dataset (kColumnNames), in the order of the rows.
   std::map<std::string, std::vector<double>> columns;
   std::vector<double> pp_contacts, pp_sliding;  // [row][bin], row-major
   std::size_t rows = 0;
+  std::size_t first = 0;  // rows written before these
 };
 
+// The snapshots not yet written, [first, first + count) of the run's.
 struct Snapshots {
   std::vector<double> time;
-  std::vector<Vec3> initial_position;            // [bead]
+  std::vector<Vec3> initial_position;            // [bead], at t = 0 (empty in a resumed run)
   std::vector<double> position, velocity, spin;  // [snapshot][bead][3]
   std::vector<std::int8_t> on_vane, left_vane;   // [snapshot][bead]
   std::size_t count = 0;
+  std::size_t first = 0;  // snapshots written before these
 };
 
 // Where and how each bead left the vanes (NaN until it has).
@@ -76,6 +81,17 @@ class Recorder {
   double net_friction_mean() const;   // |sum_steps sum T| / sum_steps sum N, pressing contacts
   double sliding_ratio_mean() const;  // mean over (step, bead) pairs in the probe
   long long beads_left() const { return beads_left_; }
+  // The output has written the rows and snapshots held (series(), snapshots()): they are let go,
+  // so that the memory does not grow with the run's length.
+  void clear_written();
+  std::size_t series_rows_total() const { return series_.first + series_.rows; }
+  std::size_t snapshots_total() const { return snapshots_.first + snapshots_.count; }
+  // The recorder's part of a checkpoint (state_io.hpp): every accumulator (the interval's and the
+  // run's sums, the ledger, the exits) and the counts of rows and snapshots; taken when every
+  // row has been written (clear_written), so that the rows themselves are in the output file.
+  // restore_state continues a recorder made for the same simulation and parameters.
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
 
  private:
   void write_row(const Simulation& sim);

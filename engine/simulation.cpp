@@ -7,6 +7,7 @@
 #include "errors.hpp"
 #include "integrator.hpp"
 #include "partial_step.hpp"
+#include "state_io.hpp"
 #include "threads.hpp"
 
 namespace vanedem {
@@ -598,6 +599,66 @@ void Simulation::blow_up(int bead, const std::string& what) const {
       << ", " << v.y() << ", " << v.z() << ") m/s, spin (" << w.x() << ", " << w.y() << ", "
       << w.z() << ") rad/s (lab frame)";
   throw BlowUp(msg.str());
+}
+
+// The checkpoint's part of the simulation (simulation.hpp says what is in it).
+void Simulation::save_state(StateWriter& out) const {
+  out.value(static_cast<std::uint64_t>(beads_.size()));
+  out.value(static_cast<std::int64_t>(vane_.count));
+  out.value(steps_);
+  out.value(time_);
+  out.value(max_overlap_);
+  out.value(left_count_);
+  out.array(beads_.position);
+  out.array(beads_.velocity);
+  out.array(beads_.spin);
+  out.array(force_);
+  out.array(torque_);
+  out.array(predicted_velocity_);
+  out.array(wall_);
+  out.array(disc_contact_);
+  out.array(left_);
+  for (const auto& list : on_vane_) out.array(list);
+  out.array(range_start_);
+  out.value(tally_);
+  neighbours_.save_state(out);
+}
+
+void Simulation::restore_state(StateReader& in) {
+  const std::size_t n = beads_.size();
+  if (in.value<std::uint64_t>() != n) throw std::runtime_error("the state is of another number of beads");
+  if (in.value<std::int64_t>() != vane_.count) throw std::runtime_error("the state is of another number of vanes");
+  in.value(steps_);
+  in.value(time_);
+  in.value(max_overlap_);
+  in.value(left_count_);
+  in.array_of(beads_.position, n, "positions");
+  in.array_of(beads_.velocity, n, "velocities");
+  in.array_of(beads_.spin, n, "spins");
+  in.array_of(force_, n, "forces");
+  in.array_of(torque_, n, "torques");
+  in.array_of(predicted_velocity_, n, "predicted velocities");
+  in.array_of(wall_, n * static_cast<std::size_t>(vane_.count), "vane contacts");
+  in.array_of(disc_contact_, n, "disc contacts");
+  in.array_of(left_, n, "left flags");
+  for (auto& list : on_vane_) in.array(list);
+  in.array(range_start_);
+  in.value(tally_);
+  neighbours_.restore_state(in);
+}
+
+Beads Simulation::beads_in_state(StateReader in) {
+  const auto n = in.value<std::uint64_t>();
+  in.value<std::int64_t>();  // the vane count, steps, time, largest overlap, left count
+  in.value<long long>();
+  in.value<double>();
+  in.value<double>();
+  in.value<long long>();
+  Beads b;
+  in.array_of(b.position, static_cast<std::size_t>(n), "positions");
+  in.array_of(b.velocity, static_cast<std::size_t>(n), "velocities");
+  in.array_of(b.spin, static_cast<std::size_t>(n), "spins");
+  return b;
 }
 
 }  // namespace vanedem

@@ -120,6 +120,17 @@ class Simulation {
   double max_overlap() const { return max_overlap_; }  // m, largest overlap seen so far
   int threads() const { return threads_; }
 
+  // The simulation's part of a checkpoint (state_io.hpp): everything the next step depends on
+  // beyond the parameters (the beads, the forces of the last evaluation, every contact's record,
+  // the neighbour list, the step count). restore_state continues a simulation made with the
+  // same parameters and bead count as the one saved; the next step is then the one the saved
+  // simulation would have taken, bit for bit. (The threads' scratch is not in it: every force
+  // evaluation fills it afresh.)
+  void save_state(StateWriter& out) const;
+  void restore_state(StateReader& in);
+  // The beads of a saved state (to make the simulation that restore_state then continues).
+  static Beads beads_in_state(StateReader in);
+
  private:
   // What one thread of the force loop sums on its own: energies (J), the largest overlap (m),
   // the forces on beads of later threads' ranges, and the first blow-up it met (thrown once the
