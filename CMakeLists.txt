@@ -61,6 +61,7 @@ add_library(vanedem_io STATIC
   engine/config.cpp
   engine/h5_writer.cpp
   engine/run.cpp
+  engine/checkpoint.cpp
   engine/h5_reader.cpp
   engine/xdmf_writer.cpp
   engine/show.cpp

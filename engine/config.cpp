@@ -276,6 +276,9 @@ void validate(const Params& p, const std::map<std::string, std::string>& origin)
   require(p.probe_z_min < p.probe_z_max, key_of(&Params::probe_z_min), num(p.probe_z_min), "must be below probe.z_max = " + num(p.probe_z_max));
   require(p.series_interval > 0, key_of(&Params::series_interval), num(p.series_interval), "must be > 0");
   require(p.snapshot_interval >= 0, key_of(&Params::snapshot_interval), num(p.snapshot_interval), "must be >= 0 (0: no snapshots)");
+  require(p.flush_interval > 0, key_of(&Params::flush_interval), num(p.flush_interval), "must be > 0 (seconds of wall time)");
+  require(p.checkpoint_interval > 0, key_of(&Params::checkpoint_interval), num(p.checkpoint_interval),
+          "must be > 0 (seconds of wall time)");
   require(p.radial_bins >= 1 && p.radial_bins <= 10000, key_of(&Params::radial_bins), std::to_string(p.radial_bins), "must be in [1, 10000]");
 }
 

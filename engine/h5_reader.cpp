@@ -35,6 +35,8 @@ H5Reader::H5Reader(const std::string& path) : path_(path) {
   if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path + ": no such file");
   if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path + ": not an HDF5 file");
   file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  // A running output (OUT.h5.partial, written in HDF5's SWMR mode) opens only as its reader.
+  if (file_ < 0) file_ = H5Fopen(path.c_str(), H5F_ACC_RDONLY | H5F_ACC_SWMR_READ, H5P_DEFAULT);
   if (file_ < 0) throw InputError(path + ": cannot open the HDF5 file");
 }
 

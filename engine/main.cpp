@@ -1,4 +1,5 @@
-// vanedem: the command line. `vanedem run EXPERIMENT.toml [--set section.key=value]... [-o OUT.h5] [--quiet]`,
+// vanedem: the command line. `vanedem run EXPERIMENT.toml [--set section.key=value]... [-o OUT.h5] [--quiet]
+// [--resume-if-possible]`, `vanedem run --resume OUT.h5.partial`,
 // `vanedem show|xdmf OUT.h5`, `vanedem export lammps EXPERIMENT.toml [--set ...]... -o DIR`,
 // `vanedem import lammps DIR -o OUT.h5` (docs/lammps.md).
 #include <unistd.h>
@@ -6,6 +7,7 @@
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
+#include <sstream>
 
 #include "config.hpp"
 #include "errors.hpp"
@@ -57,7 +59,9 @@ int main(int argc, char** argv) {
   std::vector<std::string> overrides;
   bool quiet = false;
   int threads = 1;
-  run->add_option("experiment", experiment, "experiment file (TOML)")->required();
+  std::string resume;
+  bool resume_if_possible = false;
+  run->add_option("experiment", experiment, "experiment file (TOML); with --resume, the checkpoint's by default");
   run->add_option("--set", overrides, "override a key: section.key=value (TOML value), repeatable")
       ->allow_extra_args(false);
   run->add_option("-o,--output", output, "output HDF5 file")->capture_default_str();
@@ -65,6 +69,13 @@ int main(int argc, char** argv) {
   run->add_option("--threads", threads,
                   "threads of the force loop (for large runs; sweeps are faster run side by side)")
       ->capture_default_str();
+  CLI::Option* resume_option =
+      run->add_option("--resume", resume,
+                      "continue an unfinished run, OUT.h5.partial, from its checkpoint OUT.h5.checkpoint "
+                      "(the output is OUT.h5; the experiment and --set options are the checkpoint's unless given)");
+  run->add_flag("--resume-if-possible", resume_if_possible,
+                "continue -o OUT.h5's unfinished run if its checkpoint fits this experiment, else start afresh")
+      ->excludes(resume_option);
   run->footer(keys_help());
   CLI::App* show = app.add_subcommand("show", "print a run's parameters, provenance and summary (from its HDF5 file)");
   std::string run_file;
@@ -136,11 +147,30 @@ int main(int argc, char** argv) {
   const bool progress = !quiet && ::isatty(STDERR_FILENO);
   const char* after_progress = progress ? "\n" : "";  // ends the progress line first
   try {
-    const vanedem::Experiment ex = vanedem::load_experiment(experiment, overrides);
     vanedem::RunOptions options;
+    if (!resume.empty()) {
+      const std::string suffix = ".partial";
+      if (resume.size() <= suffix.size() || resume.compare(resume.size() - suffix.size(), suffix.size(), suffix) != 0)
+        throw vanedem::InputError(resume + ": --resume takes an unfinished output, OUT.h5.partial");
+      output = resume.substr(0, resume.size() - suffix.size());
+      if (experiment.empty()) {  // the checkpoint's experiment, and its --set options
+        const vanedem::CheckpointHeader h = vanedem::read_checkpoint_header(output);
+        experiment = h.experiment_file;
+        if (overrides.empty()) {
+          std::istringstream lines(h.overrides);
+          for (std::string line; std::getline(lines, line);)
+            if (!line.empty()) overrides.push_back(line);
+        }
+      }
+      options.resume = true;
+    }
+    if (experiment.empty()) throw vanedem::InputError("run: an experiment file is needed (or --resume OUT.h5.partial)");
+    const vanedem::Experiment ex = vanedem::load_experiment(experiment, overrides);
     options.output = output;
     options.progress = progress;
     options.threads = threads;
+    options.threads_given = run->count("--threads") > 0;
+    options.resume_if_possible = resume_if_possible;
     return vanedem::run_experiment(ex, options);
   } catch (const vanedem::InputError& e) {
     std::fprintf(stderr, "vanedem: %s\n", e.what());

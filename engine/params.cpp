@@ -43,6 +43,8 @@ const std::vector<ParamKey>& param_keys() {
       {"output.series_interval", &Params::series_interval, "s", "interval of the time series"},
       {"output.snapshot_interval", &Params::snapshot_interval, "s", "interval of the bead snapshots; 0: none"},
       {"output.radial_bins", &Params::radial_bins, "-", "radial bins over [0, Lp] for bead-bead contact counts"},
+      {"output.flush_interval", &Params::flush_interval, "s", "wall time between writes of the rows so far to the file (readable while running)"},
+      {"output.checkpoint_interval", &Params::checkpoint_interval, "s", "wall time between checkpoints, from which --resume continues"},
   };
   return keys;
 }

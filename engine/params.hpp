@@ -63,6 +63,10 @@ struct MeasurementParams {
   double series_interval = 1e-4;   // s
   double snapshot_interval = 0.002;  // s; 0: no snapshots
   long long radial_bins = 5;
+  // wall-clock intervals of the output written as it goes (run.cpp): the rows and snapshots
+  // reach the file at least this often, and the complete state is saved (a checkpoint)
+  double flush_interval = 5.0;        // s, wall time
+  double checkpoint_interval = 300.0;  // s, wall time
 };
 
 // The experiment: every key of docs/experiments.md.

@@ -131,6 +131,21 @@ void show_run(const std::string& h5_path, std::ostream& out, const ShowOptions& 
       {"omega", "rad/s"},             {"bead_count", ""}};
   for (const auto& [name, unit] : resolved) line(out, name, number_or_missing(h5, name), unit);
 
+  // A running (or stopped) run's unfinished file, OUT.h5.partial: how far it is.
+  if (h5.has_object("/progress")) {
+    const std::vector<double> p = h5.read("/progress");  // t, end time, wall time so far, beads left
+    if (p.size() == 4) {
+      out << "\nprogress (an unfinished run: the rows written so far)\n";
+      line(out, "time", fmt(p[0]), "s", "of " + fmt(p[1]) + " s (" + fmt(p[1] > 0 ? 100.0 * p[0] / p[1] : 0.0) + " %)");
+      line(out, "wall_time_so_far", fmt(p[2]), "s");
+      line(out, "time_left_estimate", p[0] > 0 ? fmt(p[2] * (p[1] - p[0]) / p[0]) : kMissing, "s",
+           "(at the pace so far; a run ending when the beads have left may end sooner)");
+      const auto beads = h5.number("bead_count");
+      line(out, "beads_left", fmt(p[3]), "", beads ? "of " + fmt(*beads) : "");
+      if (h5.has_object("/series/time")) line(out, "series_rows", std::to_string(h5.shape("/series/time").at(0)));
+    }
+  }
+
   out << "\nsummary\n";
   const auto steps = h5.number("steps"), beads = h5.number("bead_count"), wall = h5.number("wall_time");
   line(out, "end_reason", text_or_missing(h5, "end_reason"));

@@ -8,7 +8,8 @@
 The scale of a dataset is its largest magnitude in A, so that a difference is read against the
 size of what the dataset holds, and a column that passes through zero is not judged by its
 smallest values. The attributes of provenance and timing (wall_time, cpu_time, source revision,
-file names, the TOML text) are not compared.
+file names, the TOML text) are not compared, nor the output's wall-clock intervals
+(output.flush_interval, output.checkpoint_interval: when the file is written, not what).
 """
 from __future__ import annotations
 
@@ -20,7 +21,8 @@ import numpy as np
 
 # Root attributes that differ between two runs of the same physics.
 NOT_COMPARED = {"wall_time", "cpu_time", "source_revision", "engine_version", "experiment_file",
-                "experiment_toml", "overrides", "threads"}
+                "experiment_toml", "overrides", "threads",
+                "output.flush_interval", "output.checkpoint_interval"}
 
 
 def datasets(f: h5py.File) -> dict[str, np.ndarray]:

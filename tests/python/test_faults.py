@@ -1,11 +1,12 @@
 """Faults, run against the real engine (build/bin/vanedem), as a sweep of runs would meet them.
 
 What is promised is in docs/robustness.md: a run's output appears under its final name only
-when the run has finished (it is written to NAME.part<pid> and renamed); SIGINT and SIGTERM stop
-a run with a message, exit 128+signal and no temporary file; an output place that cannot be
-written, or a disk that fills, gives a message and leaves every finished file as it was; a
-blow-up stops with exit 3 and names the step, the bead and its state; the same experiment gives
-the same datasets, bit for bit.
+when the run has finished (it is written as it goes to NAME.partial and renamed); SIGINT and
+SIGTERM stop a run with a message and exit 128+signal after saving a checkpoint beside it,
+NAME.checkpoint, from which `--resume` continues (tests/python/test_resume.py checks the
+continuation bit for bit); an output place that cannot be written, or a disk that fills, gives a
+message and leaves every finished file as it was; a blow-up stops with exit 3 and names the step,
+the bead and its state; the same experiment gives the same datasets, bit for bit.
 
 Every run here is small (tens to a few hundred beads, milliseconds of simulated time).
 The module is skipped if the engine has not been built. The disk tests mount small tmpfs
@@ -74,7 +75,9 @@ def run(experiment: Path, output: Path, *extra: str, timeout: float = 60) -> sub
 
 
 def part_files(output: Path) -> list:
-    return sorted(output.parent.glob(output.name + ".part*"))
+    """What an unfinished run leaves beside its output: NAME.partial, NAME.checkpoint (and the
+    checkpoint's temporary NAME.checkpoint.tmp if killed while writing one)."""
+    return sorted(output.parent.glob(output.name + ".part*")) + sorted(output.parent.glob(output.name + ".checkpoint*"))
 
 
 def wait_for(predicate, proc: subprocess.Popen, timeout: float = 30) -> bool:
@@ -102,7 +105,7 @@ def sha256(path: Path) -> str:
 def assert_killed_cleanly(proc: subprocess.Popen, output: Path, old_digest: str = None) -> bool:
     """After a SIGKILL: either the run had finished (exit 0, a complete file under the final
     name) or nothing is under the final name (or the previous finished file, unchanged), and at
-    most the killed process's own .part file is left. Returns whether the kill landed mid-run."""
+    most the unfinished file (and its checkpoint) is left. Returns whether the kill landed mid-run."""
     rc = proc.wait(timeout=30)
     proc.communicate()
     if rc == 0:
@@ -110,11 +113,17 @@ def assert_killed_cleanly(proc: subprocess.Popen, output: Path, old_digest: str 
         assert part_files(output) == []
         return False
     assert rc == -signal.SIGKILL, rc
+    renamed = output.exists() and (old_digest is None or sha256(output) != old_digest)
+    if renamed:  # killed after the rename, while syncing the directory or writing OUT.xmf
+        assert is_finished_run(output), "a killed run left a partial file under the final name"
+        assert not (output.parent / (output.name + ".partial")).exists()
+        return False
     if old_digest is None:
         assert not output.exists(), "a killed run left a file under the final name"
     else:
         assert sha256(output) == old_digest, "a killed run changed the finished file it was replacing"
-    assert [p.name for p in part_files(output)] in ([], [f"{output.name}.part{proc.pid}"])
+    left = {p.name for p in part_files(output)}
+    assert left <= {f"{output.name}.partial", f"{output.name}.checkpoint", f"{output.name}.checkpoint.tmp"}, left
     # nothing else in the folder looks like a run (make's targets are *.h5)
     others = [p.name for p in output.parent.glob("*.h5") if p != output]
     assert others == [], others
@@ -141,7 +150,7 @@ def test_sigkill_once_the_temporary_file_exists(tmp_path, long_experiment):
     assert wait_for(lambda: part_files(out) != [], proc)
     proc.kill()
     assert assert_killed_cleanly(proc, out)
-    assert part_files(out) != []  # the .part file is what a SIGKILL leaves
+    assert part_files(out) != []  # the .partial file is what a SIGKILL leaves
 
 
 def test_sigkill_mid_run_keeps_the_previous_finished_file(tmp_path, long_experiment):
@@ -161,8 +170,8 @@ def test_sigkill_mid_run_keeps_the_previous_finished_file(tmp_path, long_experim
 
 
 def test_sigkill_while_the_output_is_written(tmp_path, long_experiment):
-    """The output is written to the .part file after the time loop; a kill while it grows leaves
-    a partial .part file and nothing under the final name."""
+    """The output is written to the .partial file as the run goes; a kill while it grows leaves
+    that file and nothing under the final name."""
     landed = 0
     for attempt in range(3):
         out = tmp_path / f"run{attempt}.h5"
@@ -216,6 +225,8 @@ def _measured_duration(experiment: Path, tmp: Path) -> float:
 @pytest.mark.parametrize("sig, word", [(signal.SIGINT, "interrupted (SIGINT)"),
                                        (signal.SIGTERM, "terminated (SIGTERM)")])
 def test_signal_stops_the_run_cleanly(tmp_path, long_experiment, sig, word):
+    """The run stops within a step, saves a checkpoint, says so and how to resume, and exits
+    128+signal; the unfinished file and the checkpoint stay, and --resume finishes the run."""
     out = tmp_path / "run.h5"
     proc = start(long_experiment, out)
     assert wait_for(lambda: part_files(out) != [], proc)
@@ -225,14 +236,19 @@ def test_signal_stops_the_run_cleanly(tmp_path, long_experiment, sig, word):
     _, err = proc.communicate(timeout=30)
     assert time.monotonic() - t0 < 2.0, "the run did not stop promptly"
     assert proc.returncode == 128 + sig, (proc.returncode, err)
-    assert word in err and "no output written" in err, err
+    assert word in err and "checkpoint saved" in err and f"--resume {out}.partial" in err, err
     assert re.search(r"step \d+", err), err
+    assert err.strip().count("\n") == 0, err
     assert not out.exists()
-    assert part_files(out) == [], "the temporary file was not removed"
+    assert {p.name for p in part_files(out)} == {"run.h5.partial", "run.h5.checkpoint"}
+    r = subprocess.run([str(ENGINE), "run", "--resume", f"{out}.partial", "--quiet"], capture_output=True,
+                       text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    assert is_finished_run(out) and part_files(out) == []
 
 
 def test_second_sigint_is_still_clean(tmp_path, long_experiment):
-    """Ctrl-C pressed twice: the handler stays installed."""
+    """Ctrl-C pressed twice: the handler stays installed (one checkpoint, exit 130)."""
     out = tmp_path / "run.h5"
     proc = start(long_experiment, out)
     assert wait_for(lambda: part_files(out) != [], proc)
@@ -241,7 +257,7 @@ def test_second_sigint_is_still_clean(tmp_path, long_experiment):
     proc.send_signal(signal.SIGINT)
     _, err = proc.communicate(timeout=30)
     assert proc.returncode == 130, (proc.returncode, err)
-    assert not out.exists() and part_files(out) == []
+    assert not out.exists() and {p.name for p in part_files(out)} == {"run.h5.partial", "run.h5.checkpoint"}
 
 
 # ---- where the output goes -----------------------------------------------------------------
@@ -328,7 +344,9 @@ def small_disk(tmp_path):
 
 def test_full_disk(tmp_path, small_disk, long_experiment):
     """The output (several MB) does not fit in 200 kB: a clear message, non-zero exit, no file
-    under the final name, no temporary file, and the finished run already on the disk intact."""
+    under the final name, no unfinished file (there is no checkpoint yet to continue it from:
+    test_resume.py covers a full disk after one), and the finished run already on the disk
+    intact."""
     short = write(tmp_path / "short.toml", SHORT_RUN)
     finished = small_disk / "finished.h5"
     r = run(short, finished)
@@ -456,7 +474,7 @@ runs/seed%.h5: exp.toml
 def test_make_redoes_the_run_killed_mid_sweep(tmp_path):
     if shutil.which("make") is None:
         pytest.skip("no make")
-    write(tmp_path / "exp.toml", LONG_RUN.replace("duration = 0.03", "duration = 0.015"))
+    write(tmp_path / "exp.toml", LONG_RUN)
     write(tmp_path / "Makefile", SWEEP_MAKEFILE.format(engine=ENGINE))
     runs = tmp_path / "runs"
     first, second, third = (runs / f"seed{k}.h5" for k in (1, 2, 3))
@@ -485,7 +503,7 @@ def test_make_redoes_the_run_killed_mid_sweep(tmp_path):
 
 def test_sweep_rules_write_the_target_through_the_engine():
     """The miniature sweep above mirrors the real rules: the generated recipe gives the engine
-    the target itself as -o (so the engine's .part-and-rename is what protects make)."""
+    the target itself as -o (so the engine's .partial-and-rename is what protects make)."""
     sys.path.insert(0, str(REPO / "figures"))
     try:
         import sweeps
