@@ -4,19 +4,39 @@
 
 #include <algorithm>
 
+#include <sys/statvfs.h>
+
 #include <cerrno>
+#include <cstdlib>
+#include <filesystem>
 #include <cstring>
 #include <stdexcept>
 
 #include "errors.hpp"
 
 namespace vanedem {
+namespace fs = std::filesystem;
 namespace {
 void check(herr_t status, const std::string& what) {
   if (status < 0) throw std::runtime_error("HDF5: " + what);
 }
-// Why a write failed, as far as the system says (HDF5's file driver leaves errno set).
-std::string reason(int err) {
+// Why a write failed, as far as the system says (HDF5's file driver leaves errno set, though not
+// always: a flush's later calls may clear it; then a file system without free blocks says it).
+// The errno a system call of HDF5's file driver failed with, from HDF5's error stack, whose
+// entries say "..., errno = 28, error message = 'No space left on device'" (0 if none does).
+herr_t find_errno(unsigned, const H5E_error2_t* e, void* found) {
+  const char* at = e->desc ? std::strstr(e->desc, "errno = ") : nullptr;
+  if (at && *static_cast<int*>(found) == 0) *static_cast<int*>(found) = std::atoi(at + 8);
+  return 0;
+}
+
+std::string reason(int err, const std::string& path = "") {
+  if (err == 0) H5Ewalk2(H5E_DEFAULT, H5E_WALK_DOWNWARD, find_errno, &err);
+  if (err == 0 && !path.empty()) {
+    const std::string dir = fs::path(path).parent_path().string();
+    struct statvfs st {};
+    if (::statvfs(dir.empty() ? "." : dir.c_str(), &st) == 0 && st.f_bavail == 0) err = ENOSPC;
+  }
   if (err == ENOSPC || err == EDQUOT) return "disk full: " + std::string(std::strerror(err));
   return err != 0 ? std::strerror(err) : "disk full?";
 }
@@ -64,7 +84,7 @@ void H5Writer::close() {
   open_.clear();
   const herr_t closed = H5Fclose(file_);
   file_ = -1;
-  check(flushed < 0 ? flushed : closed, "cannot write " + path_ + " (" + reason(err ? err : errno) + ")");
+  check(flushed < 0 ? flushed : closed, "cannot write " + path_ + " (" + reason(err ? err : errno, path_) + ")");
 }
 
 void H5Writer::group(const std::string& name) {
@@ -97,7 +117,7 @@ void H5Writer::write(const std::string& name, long type, const void* data, const
   const herr_t st = total > 0 ? H5Dwrite(set, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) : 0;
   const int err = errno;
   H5Dclose(set);
-  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(err) + ")");
+  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(err, path_) + ")");
 }
 
 void H5Writer::dataset(const std::string& name, const std::vector<double>& data, const std::vector<std::size_t>& dims) {
@@ -188,7 +208,7 @@ void H5Writer::growing(const std::string& name, Type type, const std::vector<std
   const hid_t set = H5Dcreate2(file_, name.c_str(), native(type), space, H5P_DEFAULT, plist, H5P_DEFAULT);
   H5Pclose(plist);
   H5Sclose(space);
-  check(set, "cannot create dataset " + name + " in " + path_ + " (" + reason(errno) + ")");
+  check(set, "cannot create dataset " + name + " in " + path_ + " (" + reason(errno, path_) + ")");
   open_[name] = set;
 }
 
@@ -219,7 +239,8 @@ void H5Writer::set_rows(const std::string& name, std::size_t rows) {
   H5Sclose(space);
   dims[0] = rows;
   errno = 0;
-  check(H5Dset_extent(set, dims.data()), "cannot resize dataset " + name + " in " + path_ + " (" + reason(errno) + ")");
+  const herr_t st = H5Dset_extent(set, dims.data());  // (before the message: its reason reads errno)
+  check(st, "cannot resize dataset " + name + " in " + path_ + " (" + reason(errno, path_) + ")");
 }
 
 void H5Writer::append(const std::string& name, const void* data, std::size_t rows) {
@@ -249,17 +270,19 @@ void H5Writer::append(const std::string& name, const void* data, std::size_t row
     H5Sclose(file_space);
     H5Tclose(type);
   }
-  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(err) + ")");
+  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(err, path_) + ")");
 }
 
 void H5Writer::start_swmr() {
   errno = 0;
-  check(H5Fstart_swmr_write(file_), "cannot start SWMR writing of " + path_ + " (" + reason(errno) + ")");
+  const herr_t st = H5Fstart_swmr_write(file_);
+  check(st, "cannot start SWMR writing of " + path_ + " (" + reason(errno, path_) + ")");
 }
 
 void H5Writer::flush() {
   errno = 0;
-  check(H5Fflush(file_, H5F_SCOPE_GLOBAL), "cannot write " + path_ + " (" + reason(errno) + ")");
+  const herr_t st = H5Fflush(file_, H5F_SCOPE_GLOBAL);
+  check(st, "cannot write " + path_ + " (" + reason(errno, path_) + ")");
 }
 
 void H5Writer::remove(const std::string& name) {
@@ -268,7 +291,8 @@ void H5Writer::remove(const std::string& name) {
     H5Dclose(it->second);
     open_.erase(it);
   }
-  check(H5Ldelete(file_, name.c_str(), H5P_DEFAULT), "cannot remove " + name + " from " + path_);
+  const herr_t st = H5Ldelete(file_, name.c_str(), H5P_DEFAULT);
+  check(st, "cannot remove " + name + " from " + path_);
 }
 
 bool H5Writer::has(const std::string& name) const {
@@ -280,7 +304,7 @@ bool H5Writer::has(const std::string& name) const {
 void H5Writer::write_into(const std::string& name, const double* data) {
   errno = 0;
   const herr_t st = H5Dwrite(handle(name), H5T_NATIVE_DOUBLE, H5S_ALL, H5S_ALL, H5P_DEFAULT, data);
-  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(errno) + ")");
+  check(st, "cannot write dataset " + name + " to " + path_ + " (" + reason(errno, path_) + ")");
 }
 
 }  // namespace vanedem

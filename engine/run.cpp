@@ -329,11 +329,16 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
                          ", fewer than its checkpoint's " + std::to_string(rows));
       h5->set_rows(g.name, rows);
     }
+    std::fprintf(stderr, "vanedem: resuming %s from its checkpoint at t = %.6g s (step %lld)\n", partial.c_str(),
+                 sim.time(), sim.steps());
   } else {
     rec.observe(sim);
   }
   try {  // (a disk full already, or a file that cannot be written, is found here)
     if (!ck) create_layout(*h5, ex, sim, rec);
+    // A resumed file's attributes of the start are written again: the same values, in case the
+    // fault that stopped the run (a full disk) damaged their storage.
+    else write_start_attributes(*h5, ex, sim);
     // /progress: created before SWMR begins (a reopened file may have lost it while finishing)
     if (!h5->has(kProgress)) h5->dataset(kProgress, std::vector<double>(4, 0.0), {4});
     h5->start_swmr();

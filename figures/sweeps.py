@@ -175,7 +175,7 @@ def make_fragment(name: str, figures: dict, root: Path = REPO) -> str:
             "\t@mkdir -p $(@D)",
             f"\t@echo 'run {run.name}'",
             f"\t$(RUNNER) {ENGINE} run {' '.join(filter(None, [run.experiment_file, args]))} "
-            "-o '$@' --quiet",
+            "-o '$@' --quiet --resume-if-possible",
             "\t@$(PY) figures/sweeps.py progress $(GOAL_RUNS)",
             "",
         ]

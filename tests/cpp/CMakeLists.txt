@@ -16,6 +16,7 @@ set(VANEDEM_TESTS
   test_fuzz_regressions
   test_spreader
   test_lammps_files
+  test_checkpoint
 )
 foreach(t ${VANEDEM_TESTS})
   add_executable(${t} ${t}.cpp)
@@ -30,3 +31,4 @@ endforeach()
 # share the cores with other tests (OpenMP threads that wait spin, and slow each other down).
 set_tests_properties(test_determinism PROPERTIES PROCESSORS 3)
 set_tests_properties(test_energy_ledger PROPERTIES PROCESSORS 2)
+set_tests_properties(test_checkpoint PROPERTIES PROCESSORS 2)
