@@ -336,8 +336,9 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   }
   try {  // (a disk full already, or a file that cannot be written, is found here)
     if (!ck) create_layout(*h5, ex, sim, rec);
-    // A resumed file's attributes of the start are written again: the same values, in case the
-    // fault that stopped the run (a full disk) damaged their storage.
+    // A resumed file's attributes of the start are written again, from the experiment the
+    // checkpoint matched: the same values, whatever a fault that stopped the run while HDF5 was
+    // writing its metadata (a full disk) left of them.
     else write_start_attributes(*h5, ex, sim);
     // /progress: created before SWMR begins (a reopened file may have lost it while finishing)
     if (!h5->has(kProgress)) h5->dataset(kProgress, std::vector<double>(4, 0.0), {4});

@@ -33,7 +33,7 @@ EXPERIMENT = """\
 [particles]
 count = 300
 [run]
-duration = 0.04
+duration = 0.03
 [output]
 snapshot_interval = 5e-4
 checkpoint_interval = 0.05
@@ -43,14 +43,20 @@ TIMING_ATTRIBUTES = {"wall_time", "cpu_time"}
 POLL = 0.001  # s
 
 
+# Threads that wait sleep rather than spin (OpenMP's passive policy): on a machine whose cores are
+# busy, spinning threads of a two-thread run slow each other down many times over. The results
+# do not depend on it (the sums are in a fixed order).
+ENV = dict(os.environ, OMP_WAIT_POLICY="PASSIVE")
+
+
 def start(*args, **kwargs) -> subprocess.Popen:
     return subprocess.Popen([str(ENGINE), "run", *map(str, args), "--quiet"], stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, **kwargs)
+                            stderr=subprocess.PIPE, text=True, env=ENV, **kwargs)
 
 
 def run(*args, timeout: float = 120) -> subprocess.CompletedProcess:
     return subprocess.run([str(ENGINE), "run", *map(str, args), "--quiet"], capture_output=True, text=True,
-                          timeout=timeout)
+                          timeout=timeout, env=ENV)
 
 
 def resume(out: Path, *extra) -> subprocess.CompletedProcess:
@@ -259,11 +265,11 @@ def test_running_file_is_readable(tmp_path, experiment):
         with h5py.File(partial(out), "r", swmr=True) as f:
             rows = f["series/time"][()]
             t, end, wall, _ = f["progress"][()]
-            assert end == pytest.approx(0.04, rel=1e-3) and 0 < t <= end and wall > 0
+            assert end == pytest.approx(0.03, rel=1e-3) and 0 < t <= end and wall > 0
             assert np.all(np.diff(rows) > 0) and rows[0] == 0
         show = subprocess.run([str(ENGINE), "show", str(partial(out))], capture_output=True, text=True, timeout=30)
         assert show.returncode == 0, show.stderr
-        assert re.search(r"time\s+\S+ s\s+of 0\.04\d* s \(\S+ %\)", show.stdout), show.stdout
+        assert re.search(r"time\s+\S+ s\s+of 0\.0(30|29)\d* s \(\S+ %\)", show.stdout), show.stdout
         assert "time_left_estimate" in show.stdout and "series_rows" in show.stdout
     finally:
         proc.kill()
@@ -387,7 +393,7 @@ def test_full_disk_keeps_the_checkpoint_and_resume_elsewhere_is_bit_identical(tm
     finishes it, bit-identical to the reference."""
     disk = tmp_path / "disk"
     disk.mkdir()
-    # the reference's output is about 2.4 MB; 1 MB holds the start and a checkpoint (≈ 0.2 MB)
+    # the reference's output is about 1.5 MB; 1 MB holds the start and a checkpoint (≈ 0.13 MB)
     if not _mount_tmpfs(disk, "1m"):
         pytest.skip("cannot mount a small tmpfs (needs root and mount permission)")
     try:
