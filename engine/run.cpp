@@ -9,6 +9,7 @@
 #include <ctime>
 #include <optional>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <filesystem>
 #include <sstream>
@@ -364,8 +365,16 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   auto last_report = start, last_flush = start, last_checkpoint = start;
   long long last_steps = sim.steps();
 
+  // A test hook (docs/robustness.md, tests/python/test_resume.py): VANEDEM_TEST_FAIL_FLUSH=N makes
+  // the N-th flush fail as a full disk would, for the tests that cannot mount a small file system.
+  const char* fail_hook = std::getenv("VANEDEM_TEST_FAIL_FLUSH");
+  const long long fail_at = fail_hook ? std::atoll(fail_hook) : 0;
+  long long flushes = 0;
   // Every row so far to the file, with /progress (readers see them once HDF5 has flushed).
   auto flush = [&] {
+    if (++flushes == fail_at)
+      throw std::runtime_error("HDF5: cannot write " + partial + " (disk full: No space left on device; "
+                               "simulated by VANEDEM_TEST_FAIL_FLUSH=" + std::to_string(fail_at) + ")");
     append_held(*h5, rec);
     const double progress[4] = {sim.time(), end_time, wall_now(), static_cast<double>(rec.beads_left())};
     h5->write_into(kProgress, progress);

@@ -417,6 +417,30 @@ def test_full_disk_keeps_the_checkpoint_and_resume_elsewhere_is_bit_identical(tm
     assert_identical(reference, moved)
 
 
+def test_failed_flush_test_hook_keeps_the_checkpoint(tmp_path, experiment, reference):
+    """Without root: the engine's test hook VANEDEM_TEST_FAIL_FLUSH=N fails its N-th flush as a
+    full disk would (the file itself is then left as the last good flush left it, which a real
+    full disk need not do: the tmpfs test above is the real one). The run stops at once, exit 1,
+    one line; the checkpoint resumes bit-identically."""
+    out = tmp_path / "run.h5"
+    # flushes every 0.01 s, checkpoints (which flush too) every 0.05 s: the 12th comes after one
+    env = dict(ENV, VANEDEM_TEST_FAIL_FLUSH="12")
+    r = subprocess.run([str(ENGINE), "run", str(experiment), "-o", str(out), "--quiet"], capture_output=True,
+                       text=True, timeout=120, env=env)
+    if r.returncode == 0:
+        pytest.skip("the run ended before its 12th flush")
+    assert r.returncode == 1, (r.returncode, r.stderr)
+    assert "No space left on device" in r.stderr and "VANEDEM_TEST_FAIL_FLUSH" in r.stderr, r.stderr
+    assert r.stderr.strip().count("\n") == 0, r.stderr
+    if "no checkpoint yet" in r.stderr:
+        pytest.skip("the 12th flush came before the first checkpoint")
+    assert "the last checkpoint is kept" in r.stderr
+    assert not out.exists() and partial(out).exists() and checkpoint(out).exists()
+    r = resume(out)
+    assert r.returncode == 0, r.stderr
+    assert_identical(reference, out)
+
+
 # ---- make resumes an interrupted sweep ---------------------------------------------------------
 
 SWEEP_MAKEFILE = """\
