@@ -34,7 +34,7 @@ since issue 13, when vanedem's file has the attribute mu_eff_all_mean (engines o
 vanedem is not run; Sum N over all touching contacts with an older engine, whose mu_eff_mean is
 that ratio.
 
-Friction table (issue 13, item 6): for each of --packings packings (seeds 1..n, the same packing
+Friction table (issue 13, item 6): for each of --packings packings (seeds 1..n, or from --first-packing on; the same packing
 for the three codes and every case) and each case (mu = bead/vane friction, rotations free or
 blocked; mu' = 0.2, 500 rpm, --duration 0.08 s), vanedem, LIGGGHTS and LAMMPS in turn (the order
 rotating from run to run). Printed: mu_eff = Sum|T| / Sum N over the pressing bead-vane contacts
@@ -481,11 +481,12 @@ def friction_table(args):
     fns = {"vanedem": r.vanedem_run, "liggghts": r.liggghts_run, "lammps": r.lammps_run}
     cases = parse_cases(args.cases)
     n = args.packings
+    first = args.first_packing
     t_start = time.perf_counter()
     print(f"# friction table (issue 13, item 6): {RPM} rpm, mu' = {MU_BEAD}, probe x in "
           f"[{PROBE[0] / R:.0f} R, {PROBE[1] / R:.0f} R], z in [{PROBE[2] / R:.0f} R, "
           f"{PROBE[3] / R:.0f} R], {args.duration} s ({nsteps_for(args.duration)} steps of dt = "
-          f"tc/{1 / args.dt_fraction:g} = {DT:.6e} s), {n} packings (seeds 1-{n}), the other codes sampled every "
+          f"tc/{1 / args.dt_fraction:g} = {DT:.6e} s), {n} packings (seeds {first}-{first + n - 1}), the other codes sampled every "
           f"{PROBE_EVERY} steps, vanedem every step", flush=True)
     print(f"# cases: " + ", ".join(f"mu = {mu} {'free' if free else 'blocked'}"
                                    for mu, free in cases), flush=True)
@@ -493,7 +494,7 @@ def friction_table(args):
           f"(on {os.cpu_count()} cores)", flush=True)
     res = {(c, case): [] for c in codes for case in cases}
     run_no = 0
-    for k in range(1, n + 1):
+    for k in range(first, first + n):
         prefix = r.packing(k)
         for case in cases:
             mu, free = case
@@ -517,7 +518,7 @@ def friction_table(args):
     keys = ("loop", "cpu", "steps", "mu", "se", "mu_press", "se_press", "mu_allN", "se_allN",
             "mu_raw", "rs", "rs_se", "spin_check", "xmean", "pressing")
     record = dict(revision=r.revision, duration=args.duration, dt_fraction=args.dt_fraction,
-                  packings=n, blocks=args.blocks,
+                  packings=n, seeds=list(range(first, first + n)), blocks=args.blocks,
                   cases=[[mu, free] for mu, free in cases], minutes=elapsed / 60,
                   load_end=list(os.getloadavg()), date=time.strftime("%Y-%m-%d %H:%M %Z"),
                   runs={f"{c} {mu!r} {'free' if free else 'blocked'}":
@@ -530,6 +531,31 @@ def friction_table(args):
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
           f"(on {os.cpu_count()} cores); {len(cases) * n * 3} runs in {elapsed / 60:.1f} min")
     return friction_report(record)
+
+
+def merge_records(records):
+    """One record of the runs of several (--from-record A.json B.json ...): the cases all of them
+    ran, their packings put together. They must be runs of the same duration and time step, on
+    packings of different seeds (the same seed twice would count one packing twice)."""
+    if len(records) == 1:
+        return records[0]
+    first = records[0]
+    for r in records[1:]:
+        for key in ("duration", "dt_fraction", "blocks"):
+            if r.get(key) != first.get(key):
+                sys.exit(f"run_bench: the records differ in {key} ({first.get(key)} and {r.get(key)})")
+    seeds = [s for r in records for s in r.get("seeds", range(1, r["packings"] + 1))]
+    if len(set(seeds)) != len(seeds):
+        sys.exit(f"run_bench: the records share packings (seeds {sorted(seeds)})")
+    cases = [c for c in first["cases"] if all(c in r["cases"] for r in records)]
+    if not cases:
+        sys.exit("run_bench: the records have no case in common")
+    keys = [k for k in first["runs"] if all(k in r["runs"] for r in records)]
+    return dict(first, revision=" + ".join(dict.fromkeys(r["revision"] for r in records)),
+                packings=len(seeds), seeds=seeds, cases=cases,
+                minutes=sum(r["minutes"] for r in records),
+                date=" + ".join(r["date"] for r in records),
+                runs={k: [x for r in records for x in r["runs"][k]] for k in keys})
 
 
 def friction_report(record):
@@ -819,9 +845,12 @@ def main():
     ap.add_argument("--dt-fraction", type=float, default=DT_FRACTION,
                     help="--friction-table: dt / tc for all three codes (0.02: tc/50, the default); "
                          "a smaller step shows whose time-step error a difference is")
-    ap.add_argument("--from-record", metavar="JSON", default=None,
+    ap.add_argument("--first-packing", type=int, default=1,
+                    help="--friction-table: the seed of the first packing (seeds first .. first + n - 1)")
+    ap.add_argument("--from-record", metavar="JSON", nargs="+", default=None,
                     help="print the friction table's tables again from the record a run of it "
-                         "wrote (WORKDIR/friction_table.json), without running anything")
+                         "wrote (WORKDIR/friction_table.json), without running anything; several "
+                         "records (of other packings) are put together, over the cases they share")
     ap.add_argument("--single-bead", action="store_true",
                     help="one bead on the vane in the three codes, --cases as for --friction-table: "
                          "a check of the probe and of the blocked rotations")
@@ -845,8 +874,11 @@ def main():
         global DT
         DT = TC * a.dt_fraction
     if a.from_record:
-        with open(a.from_record) as f:
-            return friction_report(json.load(f))
+        records = []
+        for path in a.from_record:
+            with open(path) as f:
+                records.append(json.load(f))
+        return friction_report(merge_records(records))
     if a.reps is None:
         a.reps = 3 if a.scaling or a.lammps_scaling else 5
     if a.duration is None:
