@@ -193,8 +193,7 @@ XdmfRun read_xdmf_run(const std::string& h5_path) {
   return run;
 }
 
-std::string xdmf_text(const XdmfRun& run) {
-  std::ostringstream x;
+void write_xdmf_text(std::ostream& x, const XdmfRun& run) {
   const std::string n = std::to_string(run.beads);
   x << "<?xml version=\"1.0\" ?>\n"
     << "<!-- vanedem: the snapshots of " << xml_escape(run.h5_name) << " for ParaView (docs/paraview.md): open with\n"
@@ -237,6 +236,11 @@ std::string xdmf_text(const XdmfRun& run) {
   x << "    </Grid>\n"
     << "  </Domain>\n"
     << "</Xdmf>\n";
+}
+
+std::string xdmf_text(const XdmfRun& run) {
+  std::ostringstream x;
+  write_xdmf_text(x, run);
   return x.str();
 }
 
@@ -244,11 +248,12 @@ void write_xdmf(const std::string& xmf_path, const std::string& h5_path) {
   const XdmfRun run = read_xdmf_run(h5_path);
   if (run.h5_name.find_first_of(":|") != std::string::npos)
     throw InputError(h5_path + ": an XDMF file cannot refer to an HDF5 file whose name holds ':' or '|'");
-  const std::string text = xdmf_text(run);
   const std::string temp = xmf_path + ".part" + std::to_string(::getpid());
   {
+    // (written as it is made: the text grows with the snapshots, about 12 kB each, and a long
+    // run's would otherwise be held in memory, twice, at the end of the run)
     std::ofstream out(temp, std::ios::binary | std::ios::trunc);
-    out << text;
+    write_xdmf_text(out, run);
     out.close();
     if (!out) {
       std::error_code ec;

@@ -10,6 +10,7 @@
 // it declares are read from the file itself. The initial layers, which the HDF5 does not hold,
 // are written inline (a few bytes per bead) once and included at every snapshot.
 #include <array>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -44,7 +45,8 @@ std::string xdmf_path_for(const std::string& h5_path);
 // Reads what the XDMF needs from a run file with /snapshots; throws InputError otherwise.
 XdmfRun read_xdmf_run(const std::string& h5_path);
 
-// The XDMF text.
+// The XDMF text, written to a stream or returned.
+void write_xdmf_text(std::ostream& out, const XdmfRun& run);
 std::string xdmf_text(const XdmfRun& run);
 
 // Writes the XDMF of h5_path at xmf_path, under a temporary name renamed when complete.
