@@ -540,10 +540,12 @@ def merge_records(records):
     if len(records) == 1:
         return records[0]
     first = records[0]
+    defaults = dict(dt_fraction=DT_FRACTION)  # (records of before --dt-fraction have none)
     for r in records[1:]:
         for key in ("duration", "dt_fraction", "blocks"):
-            if r.get(key) != first.get(key):
-                sys.exit(f"run_bench: the records differ in {key} ({first.get(key)} and {r.get(key)})")
+            a, b = first.get(key, defaults.get(key)), r.get(key, defaults.get(key))
+            if a != b:
+                sys.exit(f"run_bench: the records differ in {key} ({a} and {b})")
     seeds = [s for r in records for s in r.get("seeds", range(1, r["packings"] + 1))]
     if len(set(seeds)) != len(seeds):
         sys.exit(f"run_bench: the records share packings (seeds {sorted(seeds)})")
