@@ -35,8 +35,8 @@ void write_all(int fd, const char* data, std::size_t n, const std::string& path)
 
 }  // namespace
 
-std::uint64_t fnv1a64(const std::string& bytes) {
-  std::uint64_t h = 14695981039346656037ull;
+std::uint64_t fnv1a64(const std::string& bytes, std::uint64_t hash) {
+  std::uint64_t h = hash;
   for (const unsigned char c : bytes) {
     h ^= c;
     h *= 1099511628211ull;
@@ -68,12 +68,7 @@ void write_checkpoint(const std::string& path, const CheckpointHeader& header, c
   const std::string& b = body.bytes();
   const std::uint64_t length = b.size() + state.size();
   // The hash of header and state together, without joining them (the state may be large).
-  std::uint64_t h = 14695981039346656037ull;
-  for (const std::string* part : {&b, &state})
-    for (const unsigned char c : *part) {
-      h ^= c;
-      h *= 1099511628211ull;
-    }
+  const std::uint64_t h = fnv1a64(state, fnv1a64(b));
   const std::string temp = path + ".tmp";
   const int fd = ::open(temp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
   if (fd < 0) throw std::runtime_error("cannot create the checkpoint " + temp + " (" + why(errno) + ")");
@@ -132,10 +127,7 @@ Checkpoint read_checkpoint(const std::string& path) {
     r.value(h.threads);
     r.value(h.steps);
     r.value(h.time);
-    const std::size_t header_size = 5 * sizeof(std::uint64_t) + h.engine_version.size() + h.source_revision.size() +
-                                    h.experiment_file.size() + h.experiment_toml.size() + h.overrides.size() +
-                                    2 * sizeof(std::int64_t) + sizeof(double);
-    ck.state = body.substr(header_size);
+    ck.state = body.substr(r.offset());
   } catch (const std::runtime_error& e) {
     throw InputError(path + ": the checkpoint is damaged (" + e.what() + ")");
   }

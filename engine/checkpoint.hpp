@@ -31,8 +31,10 @@ struct Checkpoint {
   std::string state;  // the rest of the body (read by the run with StateReader)
 };
 
-// FNV-1a, 64 bits, of a byte string.
-std::uint64_t fnv1a64(const std::string& bytes);
+// FNV-1a, 64 bits, of a byte string; of several in turn, when each is given the hash of those
+// before it as `hash` (by default the function's offset basis: the hash of nothing).
+inline constexpr std::uint64_t kFnv1a64Basis = 14695981039346656037ull;
+std::uint64_t fnv1a64(const std::string& bytes, std::uint64_t hash = kFnv1a64Basis);
 
 // Writes the checkpoint safely (see above); throws std::runtime_error naming the file and why.
 void write_checkpoint(const std::string& path, const CheckpointHeader& header, const std::string& state);

@@ -77,6 +77,7 @@ class StateReader {
     return s;
   }
   bool at_end() const { return at_ == size_; }
+  std::size_t offset() const { return at_; }  // the bytes read so far
 
  private:
   void raw(void* p, std::size_t n) {
