@@ -52,18 +52,13 @@ class TrapezoidSum {
     ++count_;
   }
   double value() const { return count_ == 0 ? 0.0 : sum_ - 0.5 * first_ - 0.5 * last_; }
-  // For a checkpoint (state_io.hpp).
-  void save_state(StateWriter& out) const {
-    out.value(sum_);
-    out.value(first_);
-    out.value(last_);
-    out.value(count_);
-  }
-  void restore_state(StateReader& in) {
-    in.value(sum_);
-    in.value(first_);
-    in.value(last_);
-    in.value(count_);
+  // Its part of a checkpoint (state_io.hpp).
+  template <class Self, class Io>
+  static void checkpoint_fields(Self& s, Io& io) {
+    io.value(s.sum_);
+    io.value(s.first_);
+    io.value(s.last_);
+    io.value(s.count_);
   }
 
  private:

@@ -240,32 +240,22 @@ void NeighbourList::build(const std::vector<Vec3>& positions) {
 }
 
 // The checkpoint's part of the list (the header says what is in it).
-void NeighbourList::save_state(StateWriter& out) const {
-  out.value(moved_since_look_);
-  out.value(room_);
-  out.value(looks_);
-  out.value(built_time_);
-  out.value(builds_);
-  out.array(pairs_);
-  out.array(touching_);
-  out.array(history_);
-  out.array(pair_start_);
-  out.array(built_at_);
-}
-
-void NeighbourList::restore_state(StateReader& in) {
-  in.value(moved_since_look_);
-  in.value(room_);
-  in.value(looks_);
-  in.value(built_time_);
-  in.value(builds_);
-  in.array(pairs_);
-  in.array_of(touching_, pairs_.size(), "pair flags");
-  in.array_of(history_, pairs_.size(), "pair histories");
-  in.array(pair_start_);
-  in.array(built_at_);
-  if (pair_start_.empty() || pair_start_.back() != static_cast<int>(pairs_.size()))
+template <class Self, class Io>
+void NeighbourList::checkpoint_fields(Self& list, Io& io) {
+  io.value(list.moved_since_look_);
+  io.value(list.room_);
+  io.value(list.looks_);
+  io.value(list.built_time_);
+  io.value(list.builds_);
+  io.array(list.pairs_);
+  io.array_of(list.touching_, list.pairs_.size(), "pair flags");
+  io.array_of(list.history_, list.pairs_.size(), "pair histories");
+  io.array(list.pair_start_);
+  io.array(list.built_at_);
+  if (list.pair_start_.empty() || list.pair_start_.back() != static_cast<int>(list.pairs_.size()))
     throw std::runtime_error("the state's neighbour list is inconsistent");
 }
+template void NeighbourList::checkpoint_fields(const NeighbourList&, StateWriter&);
+template void NeighbourList::checkpoint_fields(NeighbourList&, StateReader&);
 
 }  // namespace vanedem

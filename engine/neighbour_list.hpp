@@ -60,8 +60,9 @@ class NeighbourList {
   // time of the last build, the bounds since the last look and the room it left; what the next
   // update and build depend on. The cell grid is not in it: every build makes it again from the
   // positions.
-  void save_state(StateWriter& out) const;
-  void restore_state(StateReader& in);
+  // (in the form of state_io.hpp; the pairs' index is checked against the pairs)
+  template <class Self, class Io>
+  static void checkpoint_fields(Self& list, Io& io);
 
  private:
   void build(const std::vector<Vec3>& positions);

@@ -263,29 +263,7 @@ void Recorder::save_state(StateWriter& out) const {
     throw std::logic_error("a recorder's state is saved only once its rows are written");
   out.value(static_cast<std::uint64_t>(series_.first));
   out.value(static_cast<std::uint64_t>(snapshots_.first));
-  out.value(last_row_step_);
-  out.array(was_left_);
-  out.array(exits_.time);
-  out.array(exits_.position);
-  out.array(exits_.velocity);
-  out.array(exits_.angle);
-  out.array(exits_.through_tip);
-  for (const KindLedger& l : ledger_) {
-    l.wall_power.save_state(out);
-    out.value(l.damping_before);
-    out.value(l.damping_last_half);
-    out.value(l.damping_samples);
-    out.value(l.friction);
-    out.value(l.damping);
-    out.value(l.wall_work);
-  }
-  gravity_work_.save_state(out);
-  out.value(interval_steps_);
-  out.value(interval_);
-  out.array(interval_pp_contacts_);
-  out.array(interval_pp_sliding_);
-  out.value(total_);
-  out.value(beads_left_);
+  checkpoint_fields(*this, out);
 }
 
 void Recorder::restore_state(StateReader& in) {
@@ -293,30 +271,35 @@ void Recorder::restore_state(StateReader& in) {
   series_.first = static_cast<std::size_t>(in.value<std::uint64_t>());
   snapshots_.first = static_cast<std::size_t>(in.value<std::uint64_t>());
   snapshots_.initial_position.clear();  // of t = 0, written when the output was created
-  const std::size_t n = was_left_.size();
-  in.value(last_row_step_);
-  in.array_of(was_left_, n, "recorded exits");
-  in.array_of(exits_.time, n, "exit times");
-  in.array_of(exits_.position, 3 * n, "exit positions");
-  in.array_of(exits_.velocity, 3 * n, "exit velocities");
-  in.array_of(exits_.angle, n, "exit angles");
-  in.array_of(exits_.through_tip, n, "exit kinds");
-  for (KindLedger& l : ledger_) {
-    l.wall_power.restore_state(in);
-    in.value(l.damping_before);
-    in.value(l.damping_last_half);
-    in.value(l.damping_samples);
-    in.value(l.friction);
-    in.value(l.damping);
-    in.value(l.wall_work);
+  checkpoint_fields(*this, in);
+}
+
+template <class Self, class Io>
+void Recorder::checkpoint_fields(Self& r, Io& io) {
+  const std::size_t n = r.was_left_.size();  // beads
+  io.value(r.last_row_step_);
+  io.array_of(r.was_left_, n, "recorded exits");
+  io.array_of(r.exits_.time, n, "exit times");
+  io.array_of(r.exits_.position, 3 * n, "exit positions");
+  io.array_of(r.exits_.velocity, 3 * n, "exit velocities");
+  io.array_of(r.exits_.angle, n, "exit angles");
+  io.array_of(r.exits_.through_tip, n, "exit kinds");
+  for (auto& l : r.ledger_) {
+    TrapezoidSum::checkpoint_fields(l.wall_power, io);
+    io.value(l.damping_before);
+    io.value(l.damping_last_half);
+    io.value(l.damping_samples);
+    io.value(l.friction);
+    io.value(l.damping);
+    io.value(l.wall_work);
   }
-  gravity_work_.restore_state(in);
-  in.value(interval_steps_);
-  in.value(interval_);
-  in.array_of(interval_pp_contacts_, bins_, "radial bins");
-  in.array_of(interval_pp_sliding_, bins_, "radial bins");
-  in.value(total_);
-  in.value(beads_left_);
+  TrapezoidSum::checkpoint_fields(r.gravity_work_, io);
+  io.value(r.interval_steps_);
+  io.value(r.interval_);
+  io.array_of(r.interval_pp_contacts_, r.bins_, "radial bins");
+  io.array_of(r.interval_pp_sliding_, r.bins_, "radial bins");
+  io.value(r.total_);
+  io.value(r.beads_left_);
 }
 
 }  // namespace vanedem

@@ -97,6 +97,9 @@ class Recorder {
   void write_row(const Simulation& sim);
   void count_pair_contacts(const Simulation& sim);  // the radial bins of one evaluation
   void write_snapshot(const Simulation& sim);
+  // The checkpoint's fields after the counts of rows and snapshots (state_io.hpp)
+  template <class Self, class Io>
+  static void checkpoint_fields(Self& r, Io& io);
 
   MeasurementParams m_;
   long long last_row_step_ = -1;

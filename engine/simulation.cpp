@@ -688,49 +688,39 @@ void Simulation::blow_up(int bead, const std::string& what) const {
 void Simulation::save_state(StateWriter& out) const {
   out.value(static_cast<std::uint64_t>(beads_.size()));
   out.value(static_cast<std::int64_t>(vane_.count));
-  out.value(steps_);
-  out.value(time_);
-  out.value(max_overlap_);
-  out.value(left_count_);
-  out.array(beads_.position);
-  out.array(beads_.velocity);
-  out.array(beads_.spin);
-  out.array(force_);
-  out.array(torque_);
-  out.array(predicted_velocity_);
-  out.array(wall_);
-  out.array(disc_contact_);
-  out.array(left_);
-  for (const auto& list : on_vane_) out.array(list);
-  out.array(range_start_);
-  out.value(tally_);
-  neighbours_.save_state(out);
+  checkpoint_fields(*this, out);
 }
 
 void Simulation::restore_state(StateReader& in) {
   const std::size_t n = beads_.size();
   if (in.value<std::uint64_t>() != n) throw std::runtime_error("the state is of another number of beads");
   if (in.value<std::int64_t>() != vane_.count) throw std::runtime_error("the state is of another number of vanes");
-  in.value(steps_);
-  in.value(time_);
-  in.value(max_overlap_);
-  in.value(left_count_);
-  in.array_of(beads_.position, n, "positions");
-  in.array_of(beads_.velocity, n, "velocities");
-  in.array_of(beads_.spin, n, "spins");
-  in.array_of(force_, n, "forces");
-  in.array_of(torque_, n, "torques");
-  in.array_of(predicted_velocity_, n, "predicted velocities");
-  in.array_of(wall_, n * static_cast<std::size_t>(vane_.count), "vane contacts");
-  in.array_of(disc_contact_, n, "disc contacts");
-  in.array_of(left_, n, "left flags");
-  for (auto& list : on_vane_) in.array(list);
-  in.array(range_start_);
-  in.value(tally_);
-  neighbours_.restore_state(in);
+  checkpoint_fields(*this, in);
   // vane_forces' candidates are not in the state: the next evaluation makes a pass over all beads
   // (whose result is the same as the candidates' would have been: VaneCandidates)
   vane_candidates_.moved_since_pass = std::numeric_limits<double>::infinity();
+}
+
+template <class Self, class Io>
+void Simulation::checkpoint_fields(Self& s, Io& io) {
+  const std::size_t n = s.beads_.size();
+  io.value(s.steps_);
+  io.value(s.time_);
+  io.value(s.max_overlap_);
+  io.value(s.left_count_);
+  io.array_of(s.beads_.position, n, "positions");
+  io.array_of(s.beads_.velocity, n, "velocities");
+  io.array_of(s.beads_.spin, n, "spins");
+  io.array_of(s.force_, n, "forces");
+  io.array_of(s.torque_, n, "torques");
+  io.array_of(s.predicted_velocity_, n, "predicted velocities");
+  io.array_of(s.wall_, n * static_cast<std::size_t>(s.vane_.count), "vane contacts");
+  io.array_of(s.disc_contact_, n, "disc contacts");
+  io.array_of(s.left_, n, "left flags");
+  for (auto& list : s.on_vane_) io.array(list);
+  io.array(s.range_start_);
+  io.value(s.tally_);
+  NeighbourList::checkpoint_fields(s.neighbours_, io);
 }
 
 Beads Simulation::beads_in_state(StateReader in) {

@@ -228,6 +228,9 @@ class Simulation {
   void apply_impulses();
   void gather_vane_candidates();
   [[noreturn]] void blow_up(int bead, const std::string& what) const;
+  // The checkpoint's fields after the bead and vane counts (state_io.hpp)
+  template <class Self, class Io>
+  static void checkpoint_fields(Self& s, Io& io);
 
   PhysicsParams p_;
   Derived d_;

@@ -6,6 +6,11 @@
 // reader that would run past the end throws: a truncated state is never read as a whole one.
 // The values are copied byte for byte: plain structs of numbers, Eigen's fixed-size vectors
 // (three packed doubles) among them, and no pointers.
+//
+// Each part of the state lists its fields once, in a template of the form
+// `template <class Self, class Io> static void checkpoint_fields(Self& s, Io& io)`, called with
+// (const part, StateWriter) to save and (part, StateReader) to restore: the two cannot differ in
+// their order.
 #include <cstdint>
 #include <cstring>
 #include <stdexcept>
@@ -27,6 +32,12 @@ class StateWriter {
     static_assert(!std::is_pointer_v<T>, "values, not pointers");
     value(static_cast<std::uint64_t>(v.size()));
     raw(v.data(), v.size() * sizeof(T));
+  }
+  // The writer's side of StateReader::array_of, so that one list of fields serves both (the
+  // length written is the array's own).
+  template <class T>
+  void array_of(const std::vector<T>& v, std::size_t /*expected*/, const char* /*what*/) {
+    array(v);
   }
   void text(const std::string& s) {
     value(static_cast<std::uint64_t>(s.size()));
