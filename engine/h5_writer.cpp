@@ -93,6 +93,12 @@ void H5Writer::group(const std::string& name) {
   H5Gclose(g);
 }
 
+bool H5Writer::compressed(const std::vector<std::size_t>& dims) {
+  std::size_t total = 1;
+  for (const std::size_t x : dims) total *= x;
+  return dims.size() >= 2 && total > 4096;
+}
+
 void H5Writer::write(const std::string& name, long type, const void* data, const std::vector<std::size_t>& dims) {
   std::vector<hsize_t> d(dims.begin(), dims.end());
   const hid_t space = H5Screate_simple(static_cast<int>(d.size()), d.data(), nullptr);
@@ -100,7 +106,7 @@ void H5Writer::write(const std::string& name, long type, const void* data, const
   hid_t plist = H5Pcreate(H5P_DATASET_CREATE);
   hsize_t total = 1;
   for (auto x : d) total *= x;
-  if (d.size() >= 2 && total > 4096) {  // large arrays: chunked and compressed
+  if (compressed(dims)) {  // large arrays: chunked and compressed
     // Chunks of whole rows, about 64 k values each (a snapshot of 1500 beads is one row).
     std::vector<hsize_t> chunk(d);
     const hsize_t row = total / d[0];

@@ -38,6 +38,10 @@ class H5Writer {
   // `compress` (as dataset() compresses large arrays). append writes `rows` rows after the last;
   // set_rows cuts (or extends) to `rows`.
   enum class Type { float64, int64, int8 };
+  // Whether dataset() compresses an array of this shape: one of more than 4096 values and of
+  // rank 2 or more (smaller ones are not worth the chunk index). growing() callers ask it of the
+  // whole dataset, so that a run's file is compressed as the same data written at once would be.
+  static bool compressed(const std::vector<std::size_t>& dims);
   void growing(const std::string& name, Type type, const std::vector<std::size_t>& row, bool compress,
                std::size_t expected);
   void append(const std::string& name, const void* data, std::size_t rows);

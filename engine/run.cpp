@@ -134,29 +134,31 @@ struct Growing {
   bool compress;
   std::size_t expected;
 };
-std::vector<Growing> growing_datasets(const Params& p, std::size_t n_beads) {
-  const double dt = derive(p).dt;
-  const double steps = std::max(1.0, std::round((p.duration > 0 ? p.duration : p.max_duration) / dt));
+// (steps: the most steps the run can take; dt: s, its time step)
+std::vector<Growing> growing_datasets(const Params& p, std::size_t n_beads, long long steps, double dt) {
   auto rows_every = [&](double interval) {
-    return static_cast<std::size_t>(steps / std::max(1.0, std::round(interval / dt))) + 2;
+    return static_cast<std::size_t>(static_cast<double>(steps) / std::max(1.0, std::round(interval / dt))) + 2;
+  };
+  std::vector<Growing> out;
+  // compressed as H5Writer::dataset would compress the whole dataset written at once
+  auto add = [&](std::string name, H5Writer::Type type, std::vector<std::size_t> row, std::size_t rows) {
+    std::vector<std::size_t> dims{rows};
+    dims.insert(dims.end(), row.begin(), row.end());
+    out.push_back({std::move(name), type, row, H5Writer::compressed(dims), rows});
   };
   const std::size_t rows = rows_every(p.series_interval);
-  std::vector<Growing> out;
-  for (const char* c : kColumnNames)
-    out.push_back({std::string("/series/") + c, H5Writer::Type::float64, {}, false, rows});
+  for (const char* c : kColumnNames) add(std::string("/series/") + c, H5Writer::Type::float64, {}, rows);
   const std::size_t bins = static_cast<std::size_t>(p.radial_bins);
-  out.push_back({"/series/pp_contacts", H5Writer::Type::float64, {bins}, rows * bins > 4096, rows});
-  out.push_back({"/series/pp_sliding", H5Writer::Type::float64, {bins}, rows * bins > 4096, rows});
+  add("/series/pp_contacts", H5Writer::Type::float64, {bins}, rows);
+  add("/series/pp_sliding", H5Writer::Type::float64, {bins}, rows);
   if (p.snapshot_interval > 0.0) {
     const std::size_t k = rows_every(p.snapshot_interval);
-    // compressed as H5Writer::dataset compresses an array of more than 4096 values
-    const bool big = k * n_beads > 4096 / 3, big_flags = k * n_beads > 4096;
-    out.push_back({"/snapshots/time", H5Writer::Type::float64, {}, false, k});
-    out.push_back({"/snapshots/position", H5Writer::Type::float64, {n_beads, 3}, big, k});
-    out.push_back({"/snapshots/velocity", H5Writer::Type::float64, {n_beads, 3}, big, k});
-    out.push_back({"/snapshots/spin", H5Writer::Type::float64, {n_beads, 3}, big, k});
-    out.push_back({"/snapshots/on_vane", H5Writer::Type::int8, {n_beads}, big_flags, k});
-    out.push_back({"/snapshots/left_vane", H5Writer::Type::int8, {n_beads}, big_flags, k});
+    add("/snapshots/time", H5Writer::Type::float64, {}, k);
+    add("/snapshots/position", H5Writer::Type::float64, {n_beads, 3}, k);
+    add("/snapshots/velocity", H5Writer::Type::float64, {n_beads, 3}, k);
+    add("/snapshots/spin", H5Writer::Type::float64, {n_beads, 3}, k);
+    add("/snapshots/on_vane", H5Writer::Type::int8, {n_beads}, k);
+    add("/snapshots/left_vane", H5Writer::Type::int8, {n_beads}, k);
   }
   return out;
 }
@@ -164,7 +166,8 @@ std::vector<Growing> growing_datasets(const Params& p, std::size_t n_beads) {
 // A new output file: its attributes of the start, its groups, the growing datasets (empty), the
 // snapshots' per-bead datasets of t = 0, and /progress; all of it before SWMR begins, which
 // allows no new objects.
-void create_layout(H5Writer& h5, const Experiment& ex, const Simulation& sim, const Recorder& rec) {
+void create_layout(H5Writer& h5, const Experiment& ex, const Simulation& sim, const Recorder& rec,
+                   const std::vector<Growing>& grows) {
   write_start_attributes(h5, ex, sim);
   h5.group("/series");
   const std::size_t n = sim.beads().size();
@@ -182,7 +185,7 @@ void create_layout(H5Writer& h5, const Experiment& ex, const Simulation& sim, co
     h5.dataset("/snapshots/initial_position", initial, {n, 3});
     h5.dataset("/snapshots/initial_layer", layer, {n});
   }
-  for (const Growing& g : growing_datasets(ex.params, n)) h5.growing(g.name, g.type, g.row, g.compress, g.expected);
+  for (const Growing& g : grows) h5.growing(g.name, g.type, g.row, g.compress, g.expected);
 }
 
 // /progress, for readers of a running file (vanedem show): [t (s), end time (s), wall time
@@ -309,7 +312,12 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
   Simulation sim(p, std::move(beads), threads);
   Recorder rec(sim, ex.params);
   double wall_before = 0.0, cpu_before = 0.0;  // s, of the sessions before this one (to the checkpoint)
-  const std::vector<Growing> grows = growing_datasets(p, sim.beads().size());
+  const long long n_beads = static_cast<long long>(sim.beads().size());
+  const double dt = sim.derived().dt;
+  const long long fixed_steps = p.duration > 0 ? std::max<long long>(1, std::llround(p.duration / dt)) : 0;
+  const long long max_steps = std::max<long long>(1, std::llround(p.max_duration / dt));
+  const long long run_steps = fixed_steps > 0 ? fixed_steps : max_steps;  // the most it can take
+  const std::vector<Growing> grows = growing_datasets(p, sim.beads().size(), run_steps, dt);
   if (ck) {
     StateReader in = state_reader();
     in.value(wall_before);
@@ -336,7 +344,7 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
     rec.observe(sim);
   }
   try {  // (a disk full already, or a file that cannot be written, is found here)
-    if (!ck) create_layout(*h5, ex, sim, rec);
+    if (!ck) create_layout(*h5, ex, sim, rec, grows);
     // A resumed file's attributes of the start are written again, from the experiment the
     // checkpoint matched: the same values, whatever a fault that stopped the run while HDF5 was
     // writing its metadata (a full disk) left of them.
@@ -350,11 +358,7 @@ int run_experiment(const Experiment& ex, const RunOptions& options) {
     throw InputError(partial + ": cannot create the output file (" + e.what() + ")");
   }
 
-  const long long n_beads = static_cast<long long>(sim.beads().size());
-  const double dt = sim.derived().dt;
-  const long long fixed_steps = p.duration > 0 ? std::max<long long>(1, std::llround(p.duration / dt)) : 0;
-  const long long max_steps = std::max<long long>(1, std::llround(p.max_duration / dt));
-  const double end_time = static_cast<double>(fixed_steps > 0 ? fixed_steps : max_steps) * dt;
+  const double end_time = static_cast<double>(run_steps) * dt;
   std::string end_reason;
 
   using clock = std::chrono::steady_clock;
