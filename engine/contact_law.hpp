@@ -7,7 +7,9 @@
 //                                   velocity, positive when the surfaces separate)
 //   T = -min(Kt |dt|, mu N) dt/|dt| tangential spring on the accumulated tangential
 //                                   displacement dt, Coulomb-limited; at the limit dt is cut
-//                                   back to mu N / Kt. No tangential dashpot. N <= 0 gives T = 0.
+//                                   back to mu N / Kt. No tangential dashpot. N <= 0 gives T = 0
+//                                   (with friction_when_pulling, the limit is mu |N|: LAMMPS' and
+//                                   LIGGGHTS' rule, for comparing with them; not SPEC's).
 //
 // Time discretisation (docs/time-step.md). The force is evaluated at the end of a step, t_{n+1},
 // where Velocity Verlet knows the positions exactly and the velocities at the half step:
@@ -35,6 +37,10 @@ struct ContactParams {
   double bn;  // N s/m
   double mu;  // Coulomb friction coefficient
   bool clamp_normal;  // N = max(N, 0)
+  // The Coulomb limit of a contact whose dashpot pulls (N < 0): false, SPEC §3, 0 (T = 0);
+  // true, mu |N|, as LAMMPS' gran/hooke/history and wall/gran and LIGGGHTS' tangential history
+  // do (docs/performance.md, "Where the other codes differ").
+  bool friction_when_pulling = false;
 };
 
 struct ContactState {
@@ -70,6 +76,12 @@ inline double normal_force(const ContactParams& p, double overlap, double overla
 inline Vec3 spring_force(const ContactParams& p, const Vec3& spring) { return -p.kt * spring; }
 inline double spring_energy(const ContactParams& p, const Vec3& spring) { return 0.5 * p.kt * spring.squaredNorm(); }
 
+// The Coulomb limit, the largest |T| (N): mu N when the contact presses, 0 when its dashpot pulls
+// (N <= 0), or mu |N| then with friction_when_pulling.
+inline double coulomb_limit(const ContactParams& p, double normal) {
+  return p.mu * (p.friction_when_pulling ? std::fabs(normal) : std::max(normal, 0.0));
+}
+
 inline ContactForce contact_force(const ContactParams& p, const ContactState& c) {
   ContactForce out;
   const Vec3& n = c.normal;
@@ -81,8 +93,8 @@ inline ContactForce contact_force(const ContactParams& p, const ContactState& c)
 
   const Vec3 trial = c.spring + c.slip;
   const double trial_len = trial.norm();
-  const double limit = p.mu * std::max(normal, 0.0);  // N, largest |T|
-  // At the limit the spring is cut back to mu N / Kt (let go when N <= 0). (Written with selects
+  const double limit = coulomb_limit(p, normal);  // N, largest |T|
+  // At the limit the spring is cut back to mu N / Kt (let go when N <= 0, unless friction_when_pulling). (Written with selects
   // rather than branches: whether a contact slides is unpredictable, and a mispredicted branch
   // waits for the square root.)
   out.sliding = p.kt * trial_len > limit;

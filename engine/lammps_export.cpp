@@ -232,7 +232,10 @@ std::string deck(const Experiment& ex, const Derived& d, const Cadence& c, const
     << (p.disc_enabled ? ", bead/disc = " + num(p.mu_disc) : "") << "\n"
     << "#   dt = " << num(d.dt) << " s (tc = " << num(d.contact_time) << " s), Omega = " << num(d.omega) << " rad/s\n"
     << "#   normal force " << (p.clamp_normal ? "clamped at 0 (limit_damping)" : "not clamped")
-    << "; where vanedem sets T = 0 for N <= 0, LAMMPS caps |T| at mu |N| (docs/lammps.md)\n\n";
+    << (p.friction_when_pulling
+            ? "; |T| <= mu |N| where N < 0 too, in both codes (contact.friction_when_pulling = true)\n\n"
+            : "; where vanedem sets T = 0 for N <= 0, LAMMPS caps |T| at mu |N| (docs/lammps.md;\n"
+              "#   contact.friction_when_pulling = true runs vanedem with LAMMPS' rule)\n\n");
 
   s << "units           si\n"
     << "atom_style      sphere\n"

@@ -32,6 +32,8 @@ struct BeadPair {
 struct PairHistory {
   Vec3 spring{0, 0, 0};        // m, accumulated tangential displacement, lab frame
   double damping_force = 0.0;  // N, the dashpot's part of the normal force
+  std::int32_t sliding = 0;    // 1: at the Coulomb limit (the stick-to-slip kink, partial_step.hpp)
+  std::int32_t unused = 0;     // (no padding: a checkpoint's bytes are all set)
 };
 
 class NeighbourList {

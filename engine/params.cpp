@@ -20,6 +20,8 @@ const std::vector<ParamKey>& param_keys() {
       {"contact.mu_wall", &Params::mu_wall, "-", "bead/vane friction mu"},
       {"contact.mu_bead", &Params::mu_bead, "-", "bead/bead friction mu'"},
       {"contact.clamp_normal", &Params::clamp_normal, "-", "clamp the normal force at 0"},
+      {"contact.friction_when_pulling", &Params::friction_when_pulling, "-",
+       "true: a contact whose dashpot pulls (N < 0) keeps friction up to mu |N|, as LAMMPS and LIGGGHTS do (false: T = 0, SPEC)"},
       {"vane.rpm", &Params::rpm, "rev/min", "rotation rate about +z (counter-clockwise when > 0)"},
       {"vane.length", &Params::length, "m", "vane length Lp: the vane spans x in [0, Lp]"},
       {"vane.z_min", &Params::vane_z_min, "m", "lower edge of the vane"},
@@ -79,9 +81,9 @@ Derived derive(const PhysicsParams& p) {
   d.contact_time = contact_duration(0.5 * d.mass, p.kn, d.bn_pair);
   d.dt = p.dt > 0.0 ? p.dt : p.dt_fraction * d.contact_time;
   d.omega = p.rpm * 2.0 * M_PI / 60.0;
-  d.pair_law = {p.kn, d.kt, d.bn_pair, p.mu_bead, p.clamp_normal};
-  d.wall_law = {p.kn, d.kt, d.bn_wall, p.mu_wall, p.clamp_normal};
-  d.disc_law = {p.kn, d.kt, d.bn_wall, p.mu_disc, p.clamp_normal};
+  d.pair_law = {p.kn, d.kt, d.bn_pair, p.mu_bead, p.clamp_normal, p.friction_when_pulling};
+  d.wall_law = {p.kn, d.kt, d.bn_wall, p.mu_wall, p.clamp_normal, p.friction_when_pulling};
+  d.disc_law = {p.kn, d.kt, d.bn_wall, p.mu_disc, p.clamp_normal, p.friction_when_pulling};
   return d;
 }
 

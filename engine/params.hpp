@@ -29,6 +29,7 @@ struct PhysicsParams {
   double mu_wall = 0.2;        // bead/vane friction (mu in the paper's captions)
   double mu_bead = 0.2;        // bead/bead friction (mu')
   bool clamp_normal = false;
+  bool friction_when_pulling = false;  // true: |T| <= mu |N| also where N < 0 (LAMMPS, LIGGGHTS)
   // [vane]
   double rpm = 500.0;          // rev/min
   double length = 0.99;        // m, 330 R

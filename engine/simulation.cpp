@@ -267,6 +267,9 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   part.pair_sliding.resize(static_cast<std::size_t>(count));
   part.pair_count = count;
   std::int32_t* __restrict sliding = part.pair_sliding.data();
+  if (part.pair_kinks.size() < static_cast<std::size_t>(count)) part.pair_kinks.resize(static_cast<std::size_t>(count));
+  std::int32_t* __restrict kinks = part.pair_kinks.data();
+  int kink_count = 0;
   for (int s = 0; s < count; ++s) {
     const int q = picked[s];
     const int i = pairs[q].i, j = pairs[q].j;
@@ -286,6 +289,8 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     Vec3 spring = Vec3::Zero();
     if (touched[q]) {
       spring = carry_spring_to_plane(history[q].spring, n);
+      kinks[kink_count] = s;  // stuck at the last evaluation: it may slide now (picked out without a branch)
+      kink_count += history[q].sliding == 0;
       // the dashpot's power at the last evaluation, on the overlap rate of then: the velocities
       // 2 v - vp, the line of centres n - dt dn/dt
       damping_power_before += history[q].damping_force * -(2.0 * dv - dvp).dot(n - dt * turn);
@@ -307,7 +312,7 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     const int i = pairs[q].i, j = pairs[q].j;
     const Vec3& n = state[s].normal;
     const ContactForce c = contact_force(pair_law_, state[s]);
-    history[q] = {c.spring, c.damping_force};
+    history[q] = {c.spring, c.damping_force, c.sliding};
     touched[q] = 1;
     const Vec3 tau = -R * n.cross(c.force);
     force[i] += c.force;
@@ -323,6 +328,22 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     elastic += c.elastic_energy;
     sliding[s] = c.sliding;  // the contact's record (for_each_pair_contact)
   }
+  // The pairs stuck at the last evaluation and sliding now: the impulse their springs' kink adds
+  // (partial_step.hpp), and its work on the slip, lost by friction.
+  for (int k = 0; k < kink_count; ++k) {
+    const int s = kinks[k];
+    if (!sliding[s]) continue;
+    const int q = picked[s];
+    const int i = pairs[q].i, j = pairs[q].j;
+    const PairHistory& now = history[q];
+    const double limit = coulomb_limit(pair_law_, pair_law_.kn * state[s].overlap + now.damping_force);
+    const Vec3 impulse = stick_to_slip_impulse(pair_law_, state[s].spring, state[s].slip, dt,
+                                               spring_force(pair_law_, now.spring), limit);
+    const Vec3 angular = -R * state[s].normal.cross(impulse);
+    part.impulses.push_back({i, impulse, angular});
+    part.impulses.push_back({j, -impulse, angular});
+    friction -= impulse.dot(state[s].slip) / dt;
+  }
   // The contacts that began in this step: at the instant they did, the force was the dashpot's
   // alone, on the approach rate of the half step (the one before the contact acted).
   for (std::size_t o = 0; o < part.pair_onsets.size(); ++o) {
@@ -335,8 +356,14 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
     const double rate_at_onset = -(v[i] - v[j]).dot(n);
     const double normal_at_onset = normal_force(pair_law_, 0.0, rate_at_onset);
     const double in_contact = part.onset_times[o];
-    const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_onset * n),
-                                                 Vec3(normal * n + spring_force(pair_law_, now.spring)), h);
+    const Vec3 tangential = spring_force(pair_law_, now.spring);
+    Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_onset * n), Vec3(normal * n + tangential), h);
+    if (sliding[s]) {  // its spring reached the Coulomb limit inside the part in contact
+      const Vec3 kink = stick_to_slip_impulse(pair_law_, Vec3::Zero(), state[s].slip, in_contact, tangential,
+                                              coulomb_limit(pair_law_, normal));
+      energy.friction -= kink.dot(state[s].slip) / in_contact;
+      impulse += kink;
+    }
     const Vec3 angular = -R * n.cross(impulse);
     part.impulses.push_back({i, impulse, angular});
     part.impulses.push_back({j, -impulse, angular});
@@ -373,7 +400,10 @@ void Simulation::release_pair(int q, ThreadPart& part) {
   const double damping_power_before = before.damping_force * -dv_before.dot(n);
   const double rate_at_release = -dv.dot(n);
   const double normal_at_release = normal_force(pair_law_, 0.0, rate_at_release);
-  const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_release * n),
+  const Vec3 u = dv - R * (beads_.spin[i] + beads_.spin[j]).cross(n);
+  const Vec3 slip_rate = u - u.dot(n) * n;
+  const Vec3 tangential_at_release = released_tangential(pair_law_, n, rate_at_release, slip_rate * in_contact, before.spring);
+  const Vec3 impulse = partial_step_correction(in_contact, Vec3(normal_at_release * n + tangential_at_release),
                                                Vec3(normal_before * n + tangential_before), h);
   const Vec3 angular = -R * n.cross(impulse);
   part.impulses.push_back({i, impulse, angular});
@@ -381,9 +411,8 @@ void Simulation::release_pair(int q, ThreadPart& part) {
   ContactEnergies& energy = part.energy[kBeadBead];
   energy.damping_power_before += damping_power_before;
   energy.damping += partial_step_correction(in_contact, normal_at_release * rate_at_release, damping_power_before, h);
-  const Vec3 u = dv - R * (beads_.spin[i] + beads_.spin[j]).cross(n);
-  const Vec3 slip_rate = u - u.dot(n) * n;
-  energy.friction += spring_energy(pair_law_, before.spring) - 0.5 * in_contact * tangential_before.dot(slip_rate);
+  energy.friction += spring_energy(pair_law_, before.spring) -
+                     0.5 * in_contact * (tangential_before + tangential_at_release).dot(slip_rate);
   before = PairHistory{};
   neighbours_.touching()[q] = 0;
 }
@@ -447,7 +476,16 @@ void Simulation::wall_law(const WallGeometry& g, const WallPlane& plane, const C
   energy.friction += c.friction_loss;
   energy.damping_power += c.damping_power;
   energy.elastic += c.elastic_energy;
-  if (g.began_at >= 0.0 && steps_ > 0) wall_onset(g, law, c, part, energy);
+  if (g.began_at >= 0.0 && steps_ > 0) {
+    wall_onset(g, law, c, part, energy);
+  } else if (c.sliding && wc.touching && wc.tangential < coulomb_limit(law, wc.normal)) {
+    // stuck at the last evaluation, sliding now (partial_step.hpp)
+    const Vec3 impulse = stick_to_slip_impulse(law, g.state.spring, g.state.slip, d_.dt, spring_force(law, c.spring),
+                                               c.tangential);
+    part.impulses.push_back({k, impulse, -R * n.cross(impulse)});
+    energy.wall_work += impulse.dot(g.wall_velocity);
+    energy.friction -= impulse.dot(g.state.slip) / d_.dt;
+  }
   wc.touching = true;
   wc.normal = c.normal;
   wc.tangential = c.tangential;
@@ -467,7 +505,13 @@ void Simulation::wall_onset(const WallGeometry& g, const ContactParams& law, con
   const double normal_at_onset = natural ? normal_force(law, 0.0, g.rate_at_onset) : 0.0;
   const Vec3 force_at_onset = natural ? Vec3(normal_at_onset * n) : c.force;
   const double power_at_onset = natural ? normal_at_onset * g.rate_at_onset : c.damping_power;
-  const Vec3 impulse = partial_step_correction(g.in_contact, force_at_onset, c.force, h);
+  Vec3 impulse = partial_step_correction(g.in_contact, force_at_onset, c.force, h);
+  if (natural && c.sliding && g.in_contact > 0.0) {  // its spring reached the Coulomb limit inside the part in contact
+    const Vec3 kink = stick_to_slip_impulse(law, Vec3::Zero(), g.state.slip, g.in_contact, spring_force(law, c.spring),
+                                            c.tangential);
+    energy.friction -= kink.dot(g.state.slip) / g.in_contact;
+    impulse += kink;
+  }
   part.impulses.push_back({g.bead, impulse, -p_.radius * n.cross(impulse)});
   energy.damping += partial_step_correction(g.in_contact, power_at_onset, c.damping_power, h);
   energy.wall_work += impulse.dot(g.wall_velocity);
@@ -493,7 +537,10 @@ void Simulation::release_wall(int k, const WallPlane& plane_before, const Contac
   const double rate = -u.dot(n);
   const Vec3 slip_rate = u + rate * n;
   const double normal_at_release = natural ? normal_force(law, 0.0, rate) : wc.normal;
-  const Vec3 force_at_release = natural ? Vec3(normal_at_release * n) : force_before;
+  const Vec3 tangential_at_release =
+      natural ? released_tangential(law, n, rate, slip_rate * in_contact, plane_before.frame.to_lab(wc.spring))
+              : tangential_before;
+  const Vec3 force_at_release = natural ? Vec3(normal_at_release * n + tangential_at_release) : force_before;
   const double power_at_release = natural ? normal_at_release * rate : wc.damping_power;
   const Vec3 impulse = partial_step_correction(in_contact, force_at_release, force_before, h);
   part.impulses.push_back({k, impulse, -R * n.cross(impulse)});
@@ -501,7 +548,6 @@ void Simulation::release_wall(int k, const WallPlane& plane_before, const Contac
   energy.damping_power_before += wc.damping_force * rate_before;
   energy.damping += partial_step_correction(in_contact, power_at_release, wc.damping_power, h);
   energy.wall_work += impulse.dot(wall_velocity);
-  const Vec3 tangential_at_release = natural ? Vec3::Zero() : tangential_before;
   energy.friction += spring_energy(law, wc.spring) -
                      0.5 * in_contact * (tangential_before + tangential_at_release).dot(slip_rate);
   if (!natural) {  // the normal spring, cut at the edge

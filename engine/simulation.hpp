@@ -196,6 +196,8 @@ class Simulation {
     double axis_distance2;  // m^2: the largest x^2 + y^2 of the range's beads not yet gone
     std::vector<ContactState> pair_states;  // the touching pairs' geometry (pair_forces' scratch)
     std::vector<WallGeometry> wall_geometry;  // the beads touching a vane (vane_forces' scratch)
+    std::vector<std::int32_t> pair_kinks;  // the touching pairs (index into pair_states) stuck at the
+                                           // last evaluation and sliding now (the first of it)
     std::vector<int> pair_onsets;  // the touching pairs (index into pair_states) that began touching
     std::vector<double> onset_times;  // s, and the part of the step they were in contact
     long long newly_left;

@@ -83,6 +83,27 @@ TEST(ContactLaw, NoFrictionWithoutCompression) {
   EXPECT_DOUBLE_EQ(c.friction_loss, 0.5 * law.kt * s * s + 0.5 * law.kt * s * slip);
 }
 
+// The other codes' rule (contact.friction_when_pulling): where the dashpot pulls, |T| is capped
+// at mu |N| instead of 0. N = Kn d + bn d' = 0.075 - 10 = -9.925 N, so the limit is
+// 0.3 * 9.925 N; a spring of 1e-4 m (Kt s = 6.18 N) slides and is cut back to that over Kt.
+TEST(ContactLaw, FrictionWhenPullingIsCappedAtMuTimesTheNormalForcesSize) {
+  ContactParams law = kLaw;
+  law.bn = 10.0;
+  law.friction_when_pulling = true;
+  const Vec3 n(0, 0, 1);
+  const ContactForce c = contact_force(law, {1e-6, n, -1.0, Vec3(1e-7, 0, 0), Vec3(1e-4, 0, 0)});
+  const double limit = 0.3 * (10.0 * 1.0 - 75e3 * 1e-6);  // N
+  EXPECT_DOUBLE_EQ(c.normal, -limit / 0.3);
+  EXPECT_TRUE(c.sliding);
+  EXPECT_DOUBLE_EQ(c.tangential, limit);
+  EXPECT_DOUBLE_EQ(c.spring.x(), limit / law.kt);
+  EXPECT_DOUBLE_EQ(c.force.x(), -limit);
+  // and a spring below the limit sticks: Kt (1e-6 + 1e-7) = 0.068 N
+  const ContactForce stuck = contact_force(law, {1e-6, n, -1.0, Vec3(1e-7, 0, 0), Vec3(1e-6, 0, 0)});
+  EXPECT_FALSE(stuck.sliding);
+  EXPECT_DOUBLE_EQ(stuck.tangential, law.kt * 1.1e-6);
+}
+
 TEST(ContactLaw, SpringCarriedIntoNewPlaneKeepsLength) {
   const Vec3 s(1e-6, 2e-6, 0);
   const Vec3 n = Vec3(0.1, 0.0, 1.0).normalized();
@@ -143,4 +164,44 @@ TEST(ContactLaw, SpringCarriedThroughSmallAndLargeTurnsKeepsLength) {
     EXPECT_NEAR(c.dot(n), 0.0, 1e-21) << angle;
     EXPECT_NEAR(c.norm(), s.norm(), 1e-15 * s.norm()) << angle;  // a few roundings
   }
+}
+
+// The kink's impulse (stick_to_slip_impulse): a spring stuck at the step's start that reaches the
+// Coulomb limit inside it. The reference is the law integrated in continuous time over the step
+// in 20 000 substeps: the spring grows with the slip, s' = u, and is cut back to mu N / Kt
+// whenever it is longer. The kicks' trapezoid, (span/2) (-Kt s_n + T_{n+1}), misses the
+// triangle at the kink (29-60 % of the impulse in these cases); with the correction the impulse
+// is exact where the spring stays parallel to the slip (along it, or reversing through zero),
+// and where it turns (the slip across the spring) it is left with the error of T_{n+1}'s own
+// direction (the step's end-of-step spring is the cut trial, not the continuous law's).
+TEST(PartialStep, StickToSlipImpulseIsTheTriangleTheTrapezoidMisses) {
+  const double limit = 0.5, span = 2.5e-6, reach = limit / kLaw.kt;  // N, s, m
+  auto continuous = [&](Vec3 spring, const Vec3& slip) {
+    const int n = 20000;
+    const double h = span / n;
+    Vec3 impulse = Vec3::Zero();
+    for (int k = 0; k < n; ++k) {
+      const Vec3 before = -kLaw.kt * spring;
+      spring += slip * (1.0 / n);
+      if (spring.norm() > reach) spring *= reach / spring.norm();
+      impulse += 0.5 * h * (before - kLaw.kt * spring);
+    }
+    return impulse;
+  };
+  struct Case { Vec3 spring, slip; double bound; };
+  const Case cases[] = {{Vec3(0.3 * reach, 0, 0), Vec3(3 * reach, 0, 0), 1e-8},     // along the slip
+                        {Vec3(-0.5 * reach, 0, 0), Vec3(3 * reach, 0, 0), 1e-8},    // reversing
+                        {Vec3(0, 0.5 * reach, 0), Vec3(3 * reach, 0, 0), 0.05}};    // across
+  for (const Case& c : cases) {
+    const Vec3 trial = c.spring + c.slip;
+    const Vec3 tangential = -limit * trial / trial.norm();  // the evaluation's T, at the limit
+    const Vec3 exact = continuous(c.spring, c.slip);
+    const Vec3 trapezoid = 0.5 * span * (-kLaw.kt * c.spring + tangential);
+    const Vec3 corrected = trapezoid + stick_to_slip_impulse(kLaw, c.spring, c.slip, span, tangential, limit);
+    EXPECT_GT((trapezoid - exact).norm(), 0.25 * exact.norm());
+    EXPECT_LT((corrected - exact).norm(), c.bound * exact.norm()) << "spring " << c.spring.transpose();
+  }
+  // A spring already at the limit, or a slip that does not reach it, needs nothing.
+  EXPECT_EQ(stick_to_slip_impulse(kLaw, Vec3(reach, 0, 0), Vec3(reach, 0, 0), span, Vec3(-limit, 0, 0), limit).norm(), 0.0);
+  EXPECT_EQ(stick_to_slip_impulse(kLaw, Vec3(0.2 * reach, 0, 0), Vec3(0.3 * reach, 0, 0), span, Vec3(-limit, 0, 0), limit).norm(), 0.0);
 }

@@ -12,6 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <utility>
 
 #include "helpers.hpp"
 #include "simulation.hpp"
@@ -133,3 +134,84 @@ TEST_P(Restitution, SecondOrderInTheTimeStep) {
 
 // The paper's e = 0.2, and two others to show the damping formula holds beyond it.
 INSTANTIATE_TEST_SUITE_P(Coefficients, Restitution, ::testing::Values(0.2, 0.5, 0.9));
+
+// An oblique impact on the still vane with the rotations blocked, sliding all through: the
+// tangential impulse is mu times the integral of the Coulomb limit over the
+// contact, which the damped oscillator gives in closed form. In the normal coordinate d of
+// reduced mass m* (m at the vane), N = Kn d + bn d' = -m* d'' is > 0 from the
+// onset until t*, where Kn d + bn d' = 0, and < 0 (the dashpot pulls) from t* to the end, so
+//   int_0^t* N dt = m* (v0 - d'(t*)),   int_t*^tc N dt = m* (d'(t*) + e v0)  (< 0),
+// with d(t) = (v0/wd) e^-gt sin(wd t), g = bn/2m*, wd = sqrt(Kn/m* - g^2), and
+// tan(wd t*) = -bn wd / (Kn - bn g). SPEC's rule (T = 0 when N <= 0) takes the first integral
+// only; contact.friction_when_pulling (|T| <= mu |N|, LAMMPS and LIGGGHTS) the sum of the first
+// and minus the second: at e = 0.2 the pulling part adds 9.4 % to the impulse. (Between two
+// beads the slip moves them apart along the contact plane, which turns it: no closed form; the
+// pairs' share of the kink's impulse is tested in test_contact_law and the ledger's closure.)
+namespace {
+
+constexpr double kSlipSpeed = 20.0;  // m/s, the relative speed of the surfaces along the contact
+
+struct Slide {
+  double pressing;  // m/s, mu/m* int N+ dt: the tangential speed lost under SPEC's rule
+  double pulling;   // m/s, mu/m* int |N-| dt: what the pulling part adds under the other rule
+};
+
+Slide expected_slide(const Params& p, double m, double bn, double mu, double approach) {
+  const double kt = derive(p).kt, g = bn / (2 * m), wd = std::sqrt(p.kn / m - g * g);
+  const double t_star = (M_PI - std::atan2(bn * wd, p.kn - bn * g)) / wd;
+  const double rate = approach * std::exp(-g * t_star) * (std::cos(wd * t_star) - g / wd * std::sin(wd * t_star));
+  // The spring starts at zero and reaches mu N after tau, Kt w tau = mu (N0 + N0' tau) with w the
+  // slip speed, N0 = bn v0 and N0' = v0 (Kn - bn^2/m*): the impulse falls short of mu int N dt
+  // by the triangle mu N0 tau / 2 (0.3 % at the vane).
+  const double n0 = bn * approach, n0_rate = approach * (p.kn - bn * bn / m);
+  const double tau = mu * n0 / (kt * kSlipSpeed - mu * n0_rate);
+  const double stick = 0.5 * mu * n0 * tau / m;
+  return {mu * (approach - rate) - stick, -mu * (rate + p.restitution * approach)};
+}
+
+// The tangential speed lost, the bead approaching the vane at `approach` m/s and sliding along it
+// at kSlipSpeed (fast enough that the spring reaches mu N within the first step).
+double vane_slip_loss(const Params& p, double phase, double approach) {
+  const double R = p.radius, dt = derive(p).dt;
+  Beads b = test_setup::beads_at({Vec3(0.4, R + 0.1 * R + phase * approach * dt, 0.0)});
+  b.velocity[0] = Vec3(kSlipSpeed, -approach, 0);
+  Simulation sim(p, b);
+  collide(sim, [&](const Simulation& s) { return s.beads().position[0].y() - R; },
+          [](const Simulation& s) { return -s.beads().velocity[0].y(); });
+  return kSlipSpeed - sim.beads().velocity[0].x();
+}
+
+// The largest error over 8 onset phases, relative to the expected loss.
+template <class Loss>
+double worst_slide_error(const Params& p, Loss loss, double approach, double expected) {
+  double worst = 0.0;
+  for (int k = 0; k < 8; ++k) worst = std::max(worst, std::fabs(loss(p, (k + 0.5) / 8, approach) / expected - 1.0));
+  return worst;
+}
+
+}  // namespace
+
+// The rule decides: the two expectations are 9.4 % apart, and the engine is within 0.1 % of its
+// rule's at the default dt = tc/50 (measured at the vane: 0.032 % under either rule) and within
+// 0.01 % at tc/400 (0.003 %). The spring reaches the Coulomb limit inside the first step (at the
+// vane Kt w dt = 3.2 N against mu N0 = 0.53 N). Before the kink's impulse (stick_to_slip_impulse,
+// partial_step.hpp) and the tangential force at the release under the other codes' rule
+// (released_tangential), the errors at the vane were 1.3 % and 1.5 % at tc/50, first order.
+TEST(ObliqueImpact, TangentialImpulseFollowsTheCoulombRuleOfAPullingContact) {
+  Params p = test_setup::quiet_params();
+  p.rotations = false;
+  p.mu_wall = 0.3;
+  const double approach = 0.5;  // m/s
+  const Derived d = derive(p);
+  const Slide want = expected_slide(p, d.mass, d.bn_wall, p.mu_wall, approach);
+  ASSERT_GT(want.pulling, 0.09 * want.pressing);
+  for (bool pulling : {false, true}) {
+    p.friction_when_pulling = pulling;
+    const char* rule = pulling ? "friction_when_pulling" : "SPEC's rule";
+    const double expected = want.pressing + (pulling ? want.pulling : 0.0);
+    for (const auto& [fraction, bound] : {std::pair{1.0 / 50, 1e-3}, std::pair{1.0 / 400, 1e-4}}) {
+      p.dt_fraction = fraction;
+      EXPECT_LT(worst_slide_error(p, vane_slip_loss, approach, expected), bound) << rule << ", dt = tc/" << 1 / fraction;
+    }
+  }
+}

@@ -434,3 +434,32 @@ def test_mean_effective_friction_agrees_with_vanedem_within_the_noise(tmp_path):
     print(f"difference {d.mean():+.4f} ± {se:.4f}")
     assert abs(d.mean()) <= 2.5 * se
     assert abs(d.mean()) < 0.02
+
+
+@needs_lammps
+def test_the_coulomb_rule_of_a_pulling_contact_is_what_separates_the_flows(tmp_path):
+    """Where the dashpot pulls at the end of a collision (N < 0), SPEC sets T = 0 and LAMMPS caps
+    |T| at mu |N|. At mu = 0.8 with the rotations blocked the flow along the vane depends on it
+    most. Over 20 000 steps (before the flow's chaos has spread the runs far), the mean vane-frame
+    x of the beads runs ahead of LAMMPS' in vanedem under SPEC's rule, by about 2 mm; with LAMMPS'
+    rule (contact.friction_when_pulling) most of that goes: on three packings the mean lead falls
+    to less than 40 % of SPEC's rule's. (Measured: +2.3 mm and +0.65 mm on packing 1; the
+    frictionless flow, where the rule plays no part, differs by 0.1 mm; bench/'s deck on its
+    packings 1-3: +1.5 to +1.7 mm against -0.06 to +0.43 mm.)"""
+    steps = 20000
+    lead = {"false": [], "true": []}
+    for seed in (1, 2, 3):
+        over = ("contact.mu_wall=0.8", "run.rotations=false", f"run.duration={steps * DT!r}",
+                "output.snapshot_interval=0", f"particles.seed={seed}")
+        with h5py.File(lammps_run(PAPER, tmp_path / f"lmp{seed}", *over)) as f:
+            x_lammps, t_lammps = f["series/x_mean"][-1], f["series/time"][-1]
+        for rule in lead:
+            with h5py.File(vanedem_run(PAPER, tmp_path / f"v{seed}_{rule}.h5", *over,
+                                       f"contact.friction_when_pulling={rule}")) as f:
+                assert f["series/time"][-1] == pytest.approx(t_lammps, rel=1e-9)
+                lead[rule].append(f["series/x_mean"][-1] - x_lammps)
+        print(f"packing {seed}: vanedem's mean x - LAMMPS' at step {steps}: SPEC's rule "
+              f"{lead['false'][-1] * 1e3:+.3f} mm, LAMMPS' rule {lead['true'][-1] * 1e3:+.3f} mm")
+    spec, same = np.mean(lead["false"]), np.mean(lead["true"])
+    assert spec > 1e-3
+    assert abs(same) < 0.4 * spec
