@@ -49,6 +49,10 @@ rotations: vanedem run.rotations = false; LIGGGHTS and LAMMPS integrate with fix
 fix nve/sphere (positions and velocities only), and the script stops if a blocked run's largest
 |omega|^2 (sampled with the probe) or vanedem's E_rot is not exactly 0. Every run's numbers go to
 WORKDIR/friction_table.json; --from-record FILE prints the tables from it again.
+--friction-when-pulling runs vanedem with the other codes' Coulomb rule for a contact whose
+dashpot pulls (N < 0: |T| <= mu |N|, where SPEC sets T = 0; contact.friction_when_pulling), so
+that the three codes run one model; the third table then compares the ratios over all touching
+contacts, the pulling ones' |T| counted, which are the same quantity in the three.
 
 Single-bead check: one bead next to the vane, moving with it, in the three codes (--cases as for
 the friction table, the probe the whole vane, sampled every 10 steps): T/N and Rs must agree step
@@ -229,6 +233,8 @@ class Runner:
                "--set", f"contact.mu_wall={mu!r}",
                "--set", f"run.rotations={'true' if rotations else 'false'}"]
         cmd += ["--set", f"run.dt_fraction={getattr(self.a, 'dt_fraction', DT_FRACTION)!r}"]
+        if getattr(self.a, "friction_when_pulling", False):   # the other codes' Coulomb rule
+            cmd += ["--set", "contact.friction_when_pulling=true"]
         for x in sets:
             cmd += ["--set", x]
         cmd += ["-o", out, "--quiet"]
@@ -285,6 +291,10 @@ class Runner:
             got = float(at[k])
             if abs(got - v) > 1e-9 * abs(v):
                 sys.exit(f"run_bench: vanedem resolved {k} = {got}, the decks use {v}")
+        pulling = bool(getattr(self.a, "friction_when_pulling", False))
+        if bool(at.get("contact.friction_when_pulling", False)) != pulling:
+            sys.exit(f"run_bench: vanedem ran with contact.friction_when_pulling = "
+                     f"{at.get('contact.friction_when_pulling', False)}, asked {pulling}")
         if bool(at["run.rotations"]) != rotations:
             sys.exit(f"run_bench: vanedem ran with run.rotations = {at['run.rotations']}")
         self.checked = True
@@ -316,10 +326,10 @@ class Runner:
         # mu_raw: this code's own Sum|T| / Sum N (it caps |T| at mu |N| also where N < 0)
         mu_press, se_press = ratio_and_se(p["Tpos"], p["Npos"], self.a.blocks)
         mu_allN, se_allN = ratio_and_se(p["Tpos"], p["N"], self.a.blocks)
-        mu_raw, _ = ratio_and_se(p["T"], p["N"], self.a.blocks)
+        mu_raw, se_raw = ratio_and_se(p["T"], p["N"], self.a.blocks)
         rs, rs_se = ratio_and_se(p["rs_sum"], p["rs_count"], self.a.blocks)
         return dict(loop=loop, process=wall, cpu=cpu, steps=steps, beads=1500, mu=mu_allN,
-                    mu_blocks=mu_allN, mu_raw=mu_raw, se=se_allN, mu_press=mu_press,
+                    mu_blocks=mu_allN, mu_raw=mu_raw, se_raw=se_raw, se=se_allN, mu_press=mu_press,
                     se_press=se_press, mu_allN=mu_allN, se_allN=se_allN, rs=rs, rs_se=rs_se,
                     spin_check=float(p["spin2_max"].max()), xmean=xm, probe=p,
                     steps_col=np.loadtxt(os.path.join(self.wd, probefile), ndmin=2)[:, 0])
@@ -477,7 +487,7 @@ def mean_and_se(values, ses):
 
 def friction_table(args):
     r = Runner(args)
-    codes = ["vanedem", "liggghts", "lammps"]
+    codes = [c for c in ("vanedem", "liggghts", "lammps") if c in args.codes.split(",")]
     fns = {"vanedem": r.vanedem_run, "liggghts": r.liggghts_run, "lammps": r.lammps_run}
     cases = parse_cases(args.cases)
     n = args.packings
@@ -498,7 +508,7 @@ def friction_table(args):
         prefix = r.packing(k)
         for case in cases:
             mu, free = case
-            order = codes[run_no % 3:] + codes[:run_no % 3]   # no code always first or last
+            order = codes[run_no % len(codes):] + codes[:run_no % len(codes)]   # no code always first or last
             run_no += 1
             for c in order:
                 tag = f"ft_mu{mu}_{'free' if free else 'blocked'}_{c}_{k}"
@@ -516,8 +526,9 @@ def friction_table(args):
     elapsed = time.perf_counter() - t_start
     # the record of every run, beside the runs' files: --from-record prints the tables from it
     keys = ("loop", "cpu", "steps", "mu", "se", "mu_press", "se_press", "mu_allN", "se_allN",
-            "mu_raw", "rs", "rs_se", "spin_check", "xmean", "pressing")
-    record = dict(revision=r.revision, duration=args.duration, dt_fraction=args.dt_fraction,
+            "mu_raw", "se_raw", "rs", "rs_se", "spin_check", "xmean", "pressing")
+    record = dict(revision=getattr(r, "revision", "vanedem not run"), duration=args.duration, dt_fraction=args.dt_fraction,
+                  friction_when_pulling=args.friction_when_pulling,
                   packings=n, seeds=list(range(first, first + n)), blocks=args.blocks,
                   cases=[[mu, free] for mu, free in cases], minutes=elapsed / 60,
                   load_end=list(os.getloadavg()), date=time.strftime("%Y-%m-%d %H:%M %Z"),
@@ -529,35 +540,72 @@ def friction_table(args):
         json.dump(record, f, indent=1)
     print(f"\nrecord of the runs: {path}")
     print(f"load average at the end: {' '.join(f'{x:.2f}' for x in os.getloadavg())} "
-          f"(on {os.cpu_count()} cores); {len(cases) * n * 3} runs in {elapsed / 60:.1f} min")
+          f"(on {os.cpu_count()} cores); {len(cases) * n * len(codes)} runs in {elapsed / 60:.1f} min")
+    if len(codes) < 3:
+        print(f"runs of {', '.join(codes)} only: put them together with a record of the other codes' "
+              f"runs of the same packings: --from-record THAT.json {path}")
+        return 0
     return friction_report(record)
 
 
+def record_codes(record):
+    """The codes whose runs a friction-table record holds."""
+    return list(dict.fromkeys(k.split()[0] for k in record["runs"]))
+
+
 def merge_records(records):
-    """One record of the runs of several (--from-record A.json B.json ...): the cases all of them
-    ran, their packings put together. They must be runs of the same duration and time step, on
-    packings of different seeds (the same seed twice would count one packing twice)."""
-    if len(records) == 1:
-        return records[0]
+    """One record of the runs of several (--from-record A.json B.json ...). Records of the same
+    packings (the same seeds) are put together code by code: a code's runs come from the last of
+    them that has that code, so that vanedem's runs of a newer engine (--friction-table --codes
+    vanedem) replace an older record's beside the other codes' runs of that record (LIGGGHTS' and
+    LAMMPS' runs of a packing do not depend on vanedem). Records of different packings are then
+    put one after the other, over the cases they all have. They must be runs of the same
+    duration and time step, and vanedem's runs of one Coulomb rule."""
     first = records[0]
-    defaults = dict(dt_fraction=DT_FRACTION)  # (records of before --dt-fraction have none)
+    # (records of before --dt-fraction and --friction-when-pulling have none)
+    defaults = dict(dt_fraction=DT_FRACTION, friction_when_pulling=False)
     for r in records[1:]:
         for key in ("duration", "dt_fraction", "blocks"):
-            a, b = first.get(key, defaults.get(key)), r.get(key, defaults.get(key))
-            if a != b:
-                sys.exit(f"run_bench: the records differ in {key} ({a} and {b})")
-    seeds = [s for r in records for s in r.get("seeds", range(1, r["packings"] + 1))]
-    if len(set(seeds)) != len(seeds):
-        sys.exit(f"run_bench: the records share packings (seeds {sorted(seeds)})")
-    cases = [c for c in first["cases"] if all(c in r["cases"] for r in records)]
+            x, y = first.get(key, defaults.get(key)), r.get(key, defaults.get(key))
+            if x != y:
+                sys.exit(f"run_bench: the records differ in {key} ({x} and {y})")
+    groups = {}   # seeds -> the record of those packings, put together code by code
+    for r in records:
+        seeds = tuple(r.get("seeds", range(1, r["packings"] + 1)))
+        g = groups.setdefault(seeds, dict(r, runs={}, sources={}))
+        for c in record_codes(r):
+            g["runs"] = {k: v for k, v in g["runs"].items() if k.split()[0] != c}
+            g["runs"].update({k: v for k, v in r["runs"].items() if k.split()[0] == c})
+            g["sources"][c] = r
+    merged = []
+    for seeds, g in groups.items():
+        if "vanedem" in g["sources"]:
+            v = g["sources"]["vanedem"]
+            g["revision"] = v["revision"]
+            g["friction_when_pulling"] = v.get("friction_when_pulling", False)
+        merged.append(g)
+    all_seeds = [x for g in merged for x in groups_seeds(g)]
+    if len(set(all_seeds)) != len(all_seeds):
+        sys.exit(f"run_bench: the records share some packings but not all (seeds {sorted(all_seeds)})")
+    rules = {g.get("friction_when_pulling", False) for g in merged}
+    if len(rules) > 1:
+        sys.exit("run_bench: the records' vanedem runs differ in contact.friction_when_pulling")
+    keys = [k for k in merged[0]["runs"] if all(k in g["runs"] for g in merged)]
+    cases = [c for c in first["cases"]
+             if all(f"{code} {float(c[0])!r} {'free' if c[1] else 'blocked'}" in keys
+                    for code in ("vanedem", "liggghts", "lammps"))]
     if not cases:
-        sys.exit("run_bench: the records have no case in common")
-    keys = [k for k in first["runs"] if all(k in r["runs"] for r in records)]
-    return dict(first, revision=" + ".join(dict.fromkeys(r["revision"] for r in records)),
-                packings=len(seeds), seeds=seeds, cases=cases,
-                minutes=sum(r["minutes"] for r in records),
-                date=" + ".join(r["date"] for r in records),
-                runs={k: [x for r in records for x in r["runs"][k]] for k in keys})
+        sys.exit("run_bench: the records have no case that all three codes ran on all their packings")
+    out = dict(first, revision=" + ".join(dict.fromkeys(g["revision"] for g in merged)),
+               friction_when_pulling=rules.pop(), packings=len(all_seeds), seeds=all_seeds,
+               cases=cases, minutes=sum(r["minutes"] for r in records),
+               date=" + ".join(dict.fromkeys(r["date"] for r in records)),
+               runs={k: [x for g in merged for x in g["runs"][k]] for k in keys})
+    return out
+
+
+def groups_seeds(record):
+    return list(record.get("seeds", range(1, record["packings"] + 1)))
 
 
 def friction_report(record):
@@ -573,6 +621,10 @@ def friction_report(record):
           + ("over the pressing contacts (N > 0), as SPEC" if pressing else
              "over ALL the touching contacts (the engine before issue 13): its mu_eff column is "
              "not SPEC's pressing-contact ratio; compare the third table"))
+    pulling = record.get("friction_when_pulling", False)
+    print("vanedem's Coulomb rule for a contact whose dashpot pulls (N < 0): "
+          + ("|T| <= mu |N|, the other codes' (contact.friction_when_pulling = true)" if pulling
+             else "T = 0, SPEC's (the other codes cap |T| at mu |N| there)"))
     print(f"{record['date']}: {len(cases) * n * 3} runs of {record['duration']} s at dt = "
           f"tc/{1 / record.get('dt_fraction', DT_FRACTION):g} in {record['minutes']:.1f} min")
 
@@ -637,10 +689,27 @@ def friction_report(record):
                                       "the engine before issue 13)"), "t1", "t1_se")
     t2 = table("Rs, mean over the (sample, bead) pairs of the beads touching the vane in the probe "
                "(|ẋ| ≥ 1 mm/s)", "rs", "rs_se")
-    table("μeff with ΣN over all the touching contacts, |T| of the pressing ones "
-          "(LIGGGHTS, LAMMPS: Σ|T|(N > 0) / ΣN; vanedem: "
-          + ("mu_eff_all_mean" if pressing else "mu_eff_mean, the same ratio") + ")",
-          "mu_allN", "se_allN")
+    if pulling:
+        # vanedem's all-contacts ratio now counts the pulling contacts' |T| as the others' raw
+        # Sum|T| / Sum N does: the same quantity under the same rule
+        # (records of before se_raw: the batch-means error of the ratio with the same Sum N and
+        # the pressing contacts' |T|, as large within the noise)
+        old_record = False
+        for (c, case), xs in res.items():
+            for x in xs:
+                raw_se = x.get("se_raw", float("nan"))
+                old_record |= c != "vanedem" and not math.isfinite(raw_se)
+                x["t3"], x["t3_se"] = (x["mu_allN"], x["se_allN"]) if c == "vanedem" else (
+                    x["mu_raw"], raw_se if math.isfinite(raw_se) else x["se_allN"])
+        table("μeff = Σ|T| / ΣN over all the touching contacts, the pulling ones' |T| (≤ μ|N|) "
+              "counted (vanedem: mu_eff_all_mean; LIGGGHTS, LAMMPS: their raw ratio"
+              + ("; their within-run errors those of Σ|T|(N > 0) / ΣN, the record having none of "
+                 "the raw ratio's" if old_record else "") + ")", "t3", "t3_se")
+    else:
+        table("μeff with ΣN over all the touching contacts, |T| of the pressing ones "
+              "(LIGGGHTS, LAMMPS: Σ|T|(N > 0) / ΣN; vanedem: "
+              + ("mu_eff_all_mean" if pressing else "mu_eff_mean, the same ratio") + ")",
+              "mu_allN", "se_allN")
     bad = [f"μeff {w['case']}" for w in t1 if not (w["noise"] and w["tol"])] + \
           [f"Rs {w['case']}" for w in t2 if not (w["noise"] and w["tol"])]
     print()
@@ -831,7 +900,9 @@ def main():
     ap.add_argument("--duration", type=float, default=None,
                     help="simulated time (s): 0.05, or 0.08 with --friction-table")
     ap.add_argument("--codes", default="vanedem,liggghts,lammps",
-                    help="comma-separated; the first is the reference of the ratios")
+                    help="comma-separated; the first is the reference of the ratios. With "
+                         "--friction-table, the codes to run (the record of some is put together "
+                         "with another's of the same packings by --from-record)")
     ap.add_argument("--blocks", type=int, default=10, help="time blocks for the within-run noise")
     ap.add_argument("--scaling", action="store_true", help="the scaling mode (vanedem only)")
     ap.add_argument("--scaling-duration", type=float, default=0.02)
@@ -849,6 +920,10 @@ def main():
                          "a smaller step shows whose time-step error a difference is")
     ap.add_argument("--first-packing", type=int, default=1,
                     help="--friction-table: the seed of the first packing (seeds first .. first + n - 1)")
+    ap.add_argument("--friction-when-pulling", action="store_true",
+                    help="--friction-table: vanedem with contact.friction_when_pulling = true, the "
+                         "other codes' Coulomb rule for a contact whose dashpot pulls (|T| <= mu |N| "
+                         "where N < 0; SPEC: T = 0), so that all three run the same model")
     ap.add_argument("--from-record", metavar="JSON", nargs="+", default=None,
                     help="print the friction table's tables again from the record a run of it "
                          "wrote (WORKDIR/friction_table.json), without running anything; several "
@@ -875,6 +950,8 @@ def main():
             sys.exit("run_bench: --dt-fraction is for --friction-table")
         global DT
         DT = TC * a.dt_fraction
+    if a.friction_when_pulling and not a.friction_table:
+        sys.exit("run_bench: --friction-when-pulling is for --friction-table")
     if a.from_record:
         records = []
         for path in a.from_record:
@@ -886,8 +963,9 @@ def main():
     if a.duration is None:
         a.duration = 0.08 if a.friction_table else 0.02 if a.single_bead else 0.05
     a.keep_series = False
-    if a.friction_table or a.single_bead:
+    if a.single_bead or (a.friction_table and a.codes == ap.get_default("codes")):
         a.codes = "vanedem,liggghts,lammps"
+    if a.friction_table or a.single_bead:
         if a.packings < 2:
             sys.exit("run_bench: --friction-table needs --packings 2 or more (the noise)")
     for exe in (["liggghts"] if "liggghts" in a.codes and not a.scaling and not a.lammps_scaling else []) + \
