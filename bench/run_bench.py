@@ -553,6 +553,11 @@ def record_codes(record):
     return list(dict.fromkeys(k.split()[0] for k in record["runs"]))
 
 
+def record_seeds(record):
+    """The seeds of a record's packings (records of before --first-packing: 1 .. packings)."""
+    return list(record.get("seeds", range(1, record["packings"] + 1)))
+
+
 def merge_records(records):
     """One record of the runs of several (--from-record A.json B.json ...). Records of the same
     packings (the same seeds) are put together code by code: a code's runs come from the last of
@@ -562,8 +567,7 @@ def merge_records(records):
     put one after the other, over the cases they all have. They must be runs of the same
     duration and time step, and vanedem's runs of one Coulomb rule."""
     first = records[0]
-    # (records of before --dt-fraction and --friction-when-pulling have none)
-    defaults = dict(dt_fraction=DT_FRACTION, friction_when_pulling=False)
+    defaults = dict(dt_fraction=DT_FRACTION)  # (records of before --dt-fraction have none)
     for r in records[1:]:
         for key in ("duration", "dt_fraction", "blocks"):
             x, y = first.get(key, defaults.get(key)), r.get(key, defaults.get(key))
@@ -571,20 +575,19 @@ def merge_records(records):
                 sys.exit(f"run_bench: the records differ in {key} ({x} and {y})")
     groups = {}   # seeds -> the record of those packings, put together code by code
     for r in records:
-        seeds = tuple(r.get("seeds", range(1, r["packings"] + 1)))
-        g = groups.setdefault(seeds, dict(r, runs={}, sources={}))
+        g = groups.setdefault(tuple(record_seeds(r)), dict(r, runs={}, sources={}))
         for c in record_codes(r):
             g["runs"] = {k: v for k, v in g["runs"].items() if k.split()[0] != c}
             g["runs"].update({k: v for k, v in r["runs"].items() if k.split()[0] == c})
             g["sources"][c] = r
     merged = []
-    for seeds, g in groups.items():
+    for g in groups.values():
         if "vanedem" in g["sources"]:
             v = g["sources"]["vanedem"]
             g["revision"] = v["revision"]
             g["friction_when_pulling"] = v.get("friction_when_pulling", False)
         merged.append(g)
-    all_seeds = [x for g in merged for x in groups_seeds(g)]
+    all_seeds = [x for g in merged for x in record_seeds(g)]
     if len(set(all_seeds)) != len(all_seeds):
         sys.exit(f"run_bench: the records share some packings but not all (seeds {sorted(all_seeds)})")
     rules = {g.get("friction_when_pulling", False) for g in merged}
@@ -602,10 +605,6 @@ def merge_records(records):
                date=" + ".join(dict.fromkeys(r["date"] for r in records)),
                runs={k: [x for g in merged for x in g["runs"][k]] for k in keys})
     return out
-
-
-def groups_seeds(record):
-    return list(record.get("seeds", range(1, record["packings"] + 1)))
 
 
 def friction_report(record):

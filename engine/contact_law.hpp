@@ -94,9 +94,9 @@ inline ContactForce contact_force(const ContactParams& p, const ContactState& c)
   const Vec3 trial = c.spring + c.slip;
   const double trial_len = trial.norm();
   const double limit = coulomb_limit(p, normal);  // N, largest |T|
-  // At the limit the spring is cut back to mu N / Kt (let go when N <= 0, unless friction_when_pulling). (Written with selects
-  // rather than branches: whether a contact slides is unpredictable, and a mispredicted branch
-  // waits for the square root.)
+  // At the limit the spring is cut back to mu N / Kt (let go when N <= 0, unless
+  // friction_when_pulling). (Written with selects rather than branches: whether a contact slides
+  // is unpredictable, and a mispredicted branch waits for the square root.)
   out.sliding = p.kt * trial_len > limit;
   const double cut_len = limit / p.kt;
   const double scale = out.sliding ? (trial_len > 0.0 ? cut_len / trial_len : 0.0) : 1.0;

@@ -20,6 +20,14 @@ constexpr double kSkinFraction = 0.8;  // Verlet skin, in bead radii (a speed se
 constexpr double kBlowUpOverlap = 0.25;
 // (added to the candidates' distances: far above the rounding of a distance, 1e-16 of it)
 constexpr double kVaneCandidateMargin = 1e-9;  // m
+
+// Scratch room for n entries of a force loop's list (grown, never shrunk: a vector grown again
+// would fill it with zeros at every evaluation).
+template <class T>
+T* scratch_room(std::vector<T>& scratch, int n) {
+  if (scratch.size() < static_cast<std::size_t>(n)) scratch.resize(static_cast<std::size_t>(n));
+  return scratch.data();
+}
 }  // namespace
 
 Simulation::Simulation(const PhysicsParams& params, Beads beads, int threads)
@@ -267,8 +275,7 @@ void Simulation::pair_forces(int first, int last, ThreadPart& part) {
   part.pair_sliding.resize(static_cast<std::size_t>(count));
   part.pair_count = count;
   std::int32_t* __restrict sliding = part.pair_sliding.data();
-  if (part.pair_kinks.size() < static_cast<std::size_t>(count)) part.pair_kinks.resize(static_cast<std::size_t>(count));
-  std::int32_t* __restrict kinks = part.pair_kinks.data();
+  std::int32_t* __restrict kinks = scratch_room(part.pair_kinks, count);
   int kink_count = 0;
   for (int s = 0; s < count; ++s) {
     const int q = picked[s];
@@ -587,12 +594,7 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     const auto b = std::lower_bound(list.begin(), list.end(), first);
     return std::make_pair(b, std::lower_bound(b, list.end(), last));
   };
-  // Scratch room for n bead indices (grown, never shrunk: a vector grown again would fill it)
-  auto room = [](std::vector<int>& scratch, int n) {
-    if (scratch.size() < static_cast<std::size_t>(n)) scratch.resize(static_cast<std::size_t>(n));
-    return scratch.data();
-  };
-  int* __restrict gone = room(part.leaving, last - first);
+  int* __restrict gone = scratch_room(part.leaving, last - first);
   int gone_count = 0;
   // The beads that have just left the vanes (beyond: | rather than ||, no branch, as below).
   if (vc.pass) {
@@ -629,7 +631,7 @@ void Simulation::vane_forces(int first, int last, ThreadPart& part) {
     std::vector<int>& now = part.on_vane[v];
     // The beads near the plane picked out first, without a branch (which would often be
     // mispredicted: near and far beads alternate).
-    int* __restrict picked = room(part.near_vane, last - first);
+    int* __restrict picked = scratch_room(part.near_vane, last - first);
     int near_count = 0;
     if (vc.pass) {
       std::vector<int>& near_candidates = part.near_candidates[v];
