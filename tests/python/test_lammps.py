@@ -463,3 +463,85 @@ def test_the_coulomb_rule_of_a_pulling_contact_is_what_separates_the_flows(tmp_p
     spec, same = np.mean(lead["false"]), np.mean(lead["true"])
     assert spec > 1e-3
     assert abs(same) < 0.4 * spec
+
+
+# ------------------------------------------------------------------ tools/lammps-run (make figures ENGINE=lammps)
+LAMMPS_RUN_TOOL = REPO / "tools" / "lammps-run"
+
+
+def run_tool(out, experiment, *overrides, launches, env=()):
+    """tools/lammps-run OUT.h5 EXPERIMENT [--set ...] with a launcher that counts its launches in
+    the file `launches`: its output, and how many times LAMMPS has been launched so far."""
+    launch = launches.with_suffix(".sh")
+    if not launch.exists():
+        launch.write_text(f"#!/bin/sh\necho launched >> '{launches}'\nexec {shlex.join(launcher())} \"$@\"\n")
+        launch.chmod(0o755)
+    if not ENGINE.exists():
+        pytest.skip(f"{ENGINE} is not built (make engine)")
+    r = subprocess.run([str(LAMMPS_RUN_TOOL), str(out), str(experiment), *sets(overrides)], cwd=REPO,
+                       capture_output=True, text=True, timeout=600,
+                       env={**os.environ, "VANEDEM": str(ENGINE), "LAMMPS_RUN": str(launch), **dict(env)})
+    assert r.returncode == 0, r.stdout + r.stderr
+    return r.stdout, (len(launches.read_text().splitlines()) if launches.exists() else 0)
+
+
+def run_file_data(path):
+    """Every dataset of a run file, by name (the engine attribute and provenance left out)."""
+    data = {}
+    with h5py.File(path) as f:
+        f.visititems(lambda name, obj: data.__setitem__(name, obj[()]) if isinstance(obj, h5py.Dataset) else None)
+    return data
+
+
+@needs_lammps
+def test_lammps_run_makes_a_run_once_and_imports_it_again_after_the_engine_changes(tmp_path):
+    """A LAMMPS run is the expensive part of `make figures ENGINE=lammps` (hours here, days on a
+    cluster). A rebuilt vanedem remakes every run's target, so tools/lammps-run must import a
+    finished run of the same LAMMPS input again instead of launching LAMMPS: the input is the
+    same when the deck, data file and parameters are, whatever the comments say (vanedem's
+    version, the date, the experiment's comments). A different parameter, an unfinished run or
+    LAMMPS_RERUN=1 launch it again."""
+    experiment = tmp_path / "small.toml"
+    text = (f'extends = "{PAPER}"\n[particles]\ncount = 60\n[run]\nmax_duration = 0.004\n'
+            '[output]\nsnapshot_interval = 0.001\n')
+    experiment.write_text(text)
+    out, launches = tmp_path / "run.h5", tmp_path / "launches"
+    directory = tmp_path / "run.lammps"
+
+    _, n = run_tool(out, experiment, launches=launches)
+    assert n == 1
+    first = run_file_data(out)
+    assert first["snapshots/position"].shape[0] == 5  # t = 0, 1, 2, 3, 4 ms
+    kept = sorted(p.name for p in directory.iterdir() if ".dump" in p.name)
+    assert kept == ["exits.dump.gz", "flight.dump.gz", "probe.dump.gz", "probe_final.dump.gz",
+                    "snapshots.dump.gz"]
+
+    # The same input again (as after a rebuilt engine), and with only a comment added: imported again.
+    experiment.write_text("# a comment the run does not depend on\n" + text)
+    said, n = run_tool(out, experiment, launches=launches)
+    assert n == 1 and "importing it again" in said
+    again = run_file_data(out)
+    assert again.keys() == first.keys()
+    for name in first:
+        np.testing.assert_array_equal(again[name], first[name], err_msg=name)
+    assert sorted(p.name for p in directory.iterdir() if ".dump" in p.name) == kept
+    assert not list(tmp_path.glob("run.lammps.export.*"))  # the fresh export is not left behind
+
+    # A parameter changed: run again.
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
+    assert n == 2
+    assert not np.array_equal(run_file_data(out)["series/x_mean"], first["series/x_mean"])
+    # Asked to: run again, though nothing changed.
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches, env={"LAMMPS_RERUN": "1"})
+    assert n == 3
+    # An unfinished run (LAMMPS stopped before its end) and a run whose dumps are gone: run again.
+    log = directory / "log.lammps"
+    log.write_text("".join(l for l in log.read_text().splitlines(keepends=True)
+                           if not l.startswith("Total wall time")))
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
+    assert n == 4
+    (directory / "probe.dump.gz").unlink()
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
+    assert n == 5
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
+    assert n == 5
