@@ -314,8 +314,10 @@ std::string deck(const Experiment& ex, const Derived& d, const Cadence& c, const
   if (gone.size() > 1) s << "region          vd_gone union 2 vd_gone_r vd_gone_z\n";
   else s << "region          vd_gone cylinder z 0.0 0.0 " << num(g.reach_radius + g.gone_margin)
          << " INF INF side out units box\n";
-  // (N, the most atoms removed at once, no more than the beads: LAMMPS 29Sep2021 removes none above that)
-  s << "fix             vd_gone all evaporate " << c.beads << " " << c.check_every << " vd_gone 1\n"
+  // fix evaporate N M: every N steps, up to M of the atoms in the region are deleted. Every check
+  // (N = check_every), all of them (M = the beads): a bead is gone within check_every steps of
+  // passing 2 cm beyond the reach, so the cloud of flung beads never grows LAMMPS' domain.
+  s << "fix             vd_gone all evaporate " << c.check_every << " " << c.beads << " vd_gone 1\n"
     << "group           vd_near dynamic all region vd_reach every " << c.check_every << "\n"
     << "variable        vd_beyond atom 1-rmask(vd_zone)\n"
     << "variable        vd_far atom 1-rmask(vd_reach)\n"

@@ -389,6 +389,46 @@ def test_a_bead_out_of_reach_flies_on_ballistically(tmp_path):
         assert f["series/beads_left"][-1] == 1 and f["snapshots/left_vane"][-1, 0] == 1
 
 
+def thermo_rows(log_text):
+    """(step, atoms) of every thermo row of a LAMMPS log."""
+    rows, columns = [], None
+    for line in log_text.splitlines():
+        words = line.split()
+        if words[:2] == ["Step", "Atoms"]:
+            columns = words
+        elif columns and words and words[0].isdigit() and len(words) == len(columns):
+            rows.append((int(words[0]), int(words[1])))
+        elif words[:2] == ["Loop", "time"]:
+            columns = None
+    return rows
+
+
+@needs_lammps
+def test_beads_flung_past_the_reach_leave_the_lammps_run_within_a_check(tmp_path):
+    """Beads flung from the tip leave LAMMPS' run once 2 cm beyond every surface's reach, at the
+    first check (every 10 steps) after they pass it, however many pass at once: otherwise the
+    cloud of flying beads grows LAMMPS' shrink-wrapped domain, and its bins, for the rest of the
+    run. Forty beads thrown together past the still vane's tip at 30 m/s, one above another,
+    pass the radius r = Lp + reach + 2 cm (the deck's region) at the same step."""
+    count, y0, speed = 40, 0.05, 30.0
+    zs = -0.2 + 3 * R * np.arange(count)   # m: 3 mm apart, inside the vane's height
+    csv = tmp_path / "beads.csv"
+    csv.write_text("x,y,z,vx,vy,vz\n" + "".join(f"0.5,{y0!r},{z!r},{speed!r},0.0,0.0\n" for z in zs))
+    lammps_run(PAPER, tmp_path / "flung", f'particles.file="{csv}"', "vane.rpm=0",
+               "run.duration=0.03", "output.snapshot_interval=0")
+    deck = (tmp_path / "flung" / "in.vanedem").read_text()
+    gone_radius = float(re.search(r"region\s+vd_gone_r cylinder z 0.0 0.0 (\S+)", deck).group(1))
+    check_every = 10
+    passing = math.ceil((math.sqrt(gone_radius**2 - y0**2) - 0.5) / speed / DT)   # the first step past it
+    rows = thermo_rows((tmp_path / "flung" / "log.lammps").read_text())
+    assert rows and rows[-1][0] > passing + 2 * check_every
+    for step, atoms in rows:
+        if step < passing:
+            assert atoms == count, step
+        elif step >= passing + check_every:
+            assert atoms == 0, (step, atoms)
+
+
 # ------------------------------------------------------------------- the paper's flow, 1500 beads
 
 FLOW = ("contact.mu_wall=0.3", "run.duration=0.05", "output.snapshot_interval=0")
