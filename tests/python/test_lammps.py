@@ -539,8 +539,8 @@ def test_lammps_run_makes_a_run_once_and_imports_it_again_after_the_engine_chang
     cluster). A rebuilt vanedem remakes every run's target, so tools/lammps-run must import a
     finished run of the same LAMMPS input again instead of launching LAMMPS: the input is the
     same when the deck, data file and parameters are, whatever the comments say (vanedem's
-    version, the date, the experiment's comments). A different parameter, an unfinished run or
-    LAMMPS_RERUN=1 launch it again."""
+    version, the date, the experiment's comments). A different parameter, an unfinished run, lost
+    dumps (LAMMPS_KEEP_DUMPS=0 removes them) or LAMMPS_RERUN=1 launch it again."""
     experiment = tmp_path / "small.toml"
     text = (f'extends = "{PAPER}"\n[particles]\ncount = 60\n[run]\nmax_duration = 0.004\n'
             '[output]\nsnapshot_interval = 0.001\n')
@@ -585,3 +585,8 @@ def test_lammps_run_makes_a_run_once_and_imports_it_again_after_the_engine_chang
     assert n == 5
     _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
     assert n == 5
+    # Told to remove the dumps: none left, and the next time LAMMPS runs again.
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches, env={"LAMMPS_KEEP_DUMPS": "0"})
+    assert n == 5 and not [p for p in directory.iterdir() if ".dump" in p.name]
+    _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
+    assert n == 6
