@@ -590,3 +590,15 @@ def test_lammps_run_makes_a_run_once_and_imports_it_again_after_the_engine_chang
     assert n == 5 and not [p for p in directory.iterdir() if ".dump" in p.name]
     _, n = run_tool(out, experiment, "contact.mu_wall=0.5", launches=launches)
     assert n == 6
+
+
+def test_lammps_run_names_a_missing_launcher_and_how_to_install_lammps(tmp_path):
+    """Without LAMMPS (or with a mistyped launcher) the run fails at once, in one line that names
+    the command and how to install it, before anything is exported."""
+    r = subprocess.run([str(LAMMPS_RUN_TOOL), str(tmp_path / "run.h5"), str(PAPER)], cwd=REPO,
+                       capture_output=True, text=True,
+                       env={**os.environ, "VANEDEM": str(ENGINE), "LAMMPS_RUN": "no-such-lmp -np 2"})
+    assert r.returncode == 1
+    assert r.stderr.count("\n") == 1 and "'no-such-lmp' not found" in r.stderr
+    assert "tools/install-deps --lammps" in r.stderr
+    assert not list(tmp_path.iterdir())
