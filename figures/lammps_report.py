@@ -14,6 +14,7 @@ from pathlib import Path
 
 import catalog
 import report
+import time_step
 import vanedem_data as vd
 
 REPO = Path(__file__).resolve().parent.parent
@@ -43,8 +44,21 @@ def _fig07(runs):
     return "mean Rθ̇ per layer 0-2 at μ = 0.8: " + ", ".join(f"{v:+.3f}" for v in prof["spin"][:3]) + " m/s"
 
 
+def _convergence(runs):
+    study = time_step.study(runs)
+    default = time_step.DEFAULT_DT_FRACTION
+    errors = []
+    for c in study:
+        if c.statistic == time_step.STATISTICS[0].name:
+            error, se = c.error_at(default)
+            errors.append(f"{c.case} {100 * error:+.3f} % ± {200 * se:.3f} %")
+    worst = max(abs(c.error_at(default)[0]) + 2 * c.error_at(default)[1] for c in study if c.limit != 0.0)
+    return (f"μeff's time-step error at {time_step.dt_label(default)} (± 2 s.e.): " + "; ".join(errors)
+            + f"; every probe statistic within {100 * worst:.2f} % of its dt → 0 limit")
+
+
 # Figures without a claim of their own, and what is read from them.
-HEADLINES = {"fig01": _fig01, "fig02": _fig02, "fig07": _fig07}
+HEADLINES = {"fig01": _fig01, "fig02": _fig02, "fig07": _fig07, "convergence": _convergence}
 
 
 def headline(figure: str, figure_claims, root: Path) -> str:
@@ -72,8 +86,6 @@ def main():
     rows = []
     engines_seen = {}
     for figure, entry in catalog.FIGURES.items():
-        if not entry.paper:
-            continue
         title = entry.title
         cells = {name: headline(figure, entry.claims, root) for name, root in ENGINES.items()}
         note = LAMMPS_OUT / f"{figure}.txt"

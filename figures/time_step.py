@@ -130,13 +130,17 @@ class Convergence:
 
 
 def study(runs=None) -> list[Convergence]:
-    """Every statistic in every case of the convergence runs."""
+    """Every statistic in every case of the convergence runs. Runs of another code (LAMMPS,
+    docs/lammps.md) give no energy ledger: the statistics their runs cannot give are left out
+    (available() says which are in); a vanedem run without a series is an error."""
     runs = runs if runs is not None else vd.figure_runs(EXPERIMENT)
     out = []
     cases = sorted({(r.value("contact.mu_wall"), r.value("run.rotations")) for r, _ in runs})
     fractions = np.array(sorted({r.value("run.dt_fraction") for r, _ in runs}, reverse=True))
     seeds = sorted({r.value("particles.seed") for r, _ in runs})
     for stat in STATISTICS:
+        if not available(stat, runs):
+            continue
         for mu, rotations in cases:
             if stat.free_only and not rotations:
                 continue
@@ -148,6 +152,19 @@ def study(runs=None) -> list[Convergence]:
                 values[i, seeds.index(run.value("particles.seed"))] = stat.measure(data)
             out.append(converge(stat, mu, rotations, fractions, values))
     return out
+
+
+def available(stat: Statistic, runs) -> bool:
+    """Whether the runs give the statistic: False where a run of another code lacks a series it
+    needs (vd.MissingSeries); a vanedem run lacking one raises it."""
+    try:
+        for _, data in runs:
+            stat.measure(data)
+        return True
+    except vd.MissingSeries:
+        if any(data.engine == "vanedem" for _, data in runs):
+            raise
+        return False
 
 
 def _mean_and_error(deviations):

@@ -225,3 +225,23 @@ def test_ledger_statistic_is_the_residual_itself():
     c = time_step.converge(time_step.STATISTICS[-1], 0.3, False, fractions, values)
     assert c.limit == 0.0
     assert c.order == pytest.approx(2.0, abs=1e-9)
+
+
+def test_the_study_leaves_out_what_another_codes_runs_cannot_give():
+    """LAMMPS' runs give no energy ledger (docs/lammps.md): the time-step study of them leaves the
+    ledger out and keeps the probe's statistics; a vanedem run without the ledger's series is an
+    error, named."""
+    import time_step
+
+    class Run:   # what the study reads of a run file: whose run it is, and its series
+        def __init__(self, engine):
+            self.engine = engine
+            self.series = vd.Series("run.h5", engine, {"E_trans": np.zeros(3)})
+
+    ledger = time_step.STATISTICS[-1]
+    probe = time_step.Statistic("a probe statistic", lambda data: 0.3, False, True)
+    lammps = [(None, Run("lammps 29 Sep 2021 - Update 2")) for _ in range(2)]
+    assert not time_step.available(ledger, lammps)
+    assert time_step.available(probe, lammps)
+    with pytest.raises(vd.MissingSeries, match="W_vane"):
+        time_step.available(ledger, lammps + [(None, Run("vanedem"))])
