@@ -197,10 +197,12 @@ void H5Writer::growing(const std::string& name, Type type, const std::vector<std
     per_row *= d;
   }
   // Chunks of whole rows: 1024 rows of a series (8 kB, so that a flush writes little), about
-  // 64 k values of larger rows (a snapshot of 1500 beads is one row), and one row of a snapshot
-  // of more beads than that.
+  // 64 k values of larger rows, and one row of a compressed dataset. A compressed chunk that
+  // grows is written anew elsewhere in the file, so a kill after a checkpoint could leave the
+  // index pointing at a chunk that never reached the disk, rows of before the checkpoint with
+  // it; a chunk of one row is written once, whole. (An uncompressed chunk keeps its place.)
   chunk = dims;
-  chunk[0] = row.empty() ? 1024 : std::max<hsize_t>(1, 65536 / std::max<hsize_t>(per_row, 1));
+  chunk[0] = compress ? 1 : row.empty() ? 1024 : std::max<hsize_t>(1, 65536 / std::max<hsize_t>(per_row, 1));
   chunk[0] = std::max<hsize_t>(1, std::min<hsize_t>(chunk[0], expected));
   const hid_t space = H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max.data());
   check(space, "cannot create dataspace for " + name);
@@ -244,6 +246,20 @@ void H5Writer::set_rows(const std::string& name, std::size_t rows) {
   H5Sget_simple_extent_dims(space, dims.data(), nullptr);
   H5Sclose(space);
   dims[0] = rows;
+  // A writer killed between allocating a chunk and writing it leaves the chunk's space past the
+  // file's end of allocation, where HDF5 refuses to free it: the end is moved past every chunk
+  // first (the chunks cut off are then freed; none kept lies there, see growing()).
+  haddr_t end = 0, eoa = 0;
+  hsize_t chunks = 0;
+  if (H5Dget_num_chunks(set, H5S_ALL, &chunks) >= 0 && H5Fget_eoa(file_, &eoa) >= 0) {
+    for (hsize_t i = 0; i < chunks; ++i) {
+      haddr_t address = 0;
+      hsize_t size = 0;
+      if (H5Dget_chunk_info(set, H5S_ALL, i, nullptr, nullptr, &address, &size) >= 0 && address != HADDR_UNDEF)
+        end = std::max<haddr_t>(end, address + size);
+    }
+    if (end > eoa) H5Fincrement_filesize(file_, end - eoa);
+  }
   errno = 0;
   const herr_t st = H5Dset_extent(set, dims.data());  // (before the message: its reason reads errno)
   check(st, "cannot resize dataset " + name + " in " + path_ + " (" + reason(errno, path_) + ")");

@@ -34,13 +34,15 @@ class H5Writer {
   void close();  // flushes and closes; throws on failure
 
   // Datasets that grow along their first dimension: `row` is the shape of one row (empty for a
-  // 1-D dataset); created empty, chunked (chunks of at most `expected` rows), and compressed when
+  // 1-D dataset); created empty, chunked (chunks of at most `expected` rows; of one row when
+  // compressed, so that a chunk is written once: docs/robustness.md), and compressed when
   // `compress` (as dataset() compresses large arrays). append writes `rows` rows after the last;
-  // set_rows cuts (or extends) to `rows`.
+  // set_rows cuts (or extends) to `rows`, past chunks a killed writer left unwritten.
   enum class Type { float64, int64, int8 };
   // Whether dataset() compresses an array of this shape: one of more than 4096 values and of
   // rank 2 or more (smaller ones are not worth the chunk index). growing() callers ask it of the
-  // whole dataset, so that a run's file is compressed as the same data written at once would be.
+  // whole dataset, so that a run's file is compressed as the same data written at once would be
+  // (run.cpp: if its rows, each a chunk, are of 64 values or more).
   static bool compressed(const std::vector<std::size_t>& dims);
   void growing(const std::string& name, Type type, const std::vector<std::size_t>& row, bool compress,
                std::size_t expected);

@@ -140,11 +140,15 @@ std::vector<Growing> growing_datasets(const Params& p, std::size_t n_beads, long
     return static_cast<std::size_t>(static_cast<double>(steps) / std::max(1.0, std::round(interval / dt))) + 2;
   };
   std::vector<Growing> out;
-  // compressed as H5Writer::dataset would compress the whole dataset written at once
+  // compressed as H5Writer::dataset would compress the whole dataset written at once, if its
+  // rows are large enough to be chunks of their own (growing(): a compressed chunk is one row):
+  // rows of 64 values or more (a snapshot of 64 beads or more), not the radial bins' rows
   auto add = [&](std::string name, H5Writer::Type type, std::vector<std::size_t> row, std::size_t rows) {
     std::vector<std::size_t> dims{rows};
     dims.insert(dims.end(), row.begin(), row.end());
-    out.push_back({std::move(name), type, row, H5Writer::compressed(dims), rows});
+    std::size_t per_row = 1;
+    for (const std::size_t d : row) per_row *= d;
+    out.push_back({std::move(name), type, row, H5Writer::compressed(dims) && per_row >= 64, rows});
   };
   const std::size_t rows = rows_every(p.series_interval);
   for (const char* c : kColumnNames) add(std::string("/series/") + c, H5Writer::Type::float64, {}, rows);

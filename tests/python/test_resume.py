@@ -224,8 +224,8 @@ def test_killed_and_resumed_three_times_is_bit_identical(tmp_path, experiment, r
         if proc.returncode != -signal.SIGKILL:
             break
         proc = start("--resume", partial(out))
-    proc.communicate(timeout=120)
-    assert proc.returncode == 0, proc.stderr
+    _, err = proc.communicate(timeout=120)
+    assert proc.returncode == 0, err
     assert_identical(reference, out)
 
 
