@@ -38,7 +38,8 @@ $(BUILD)/.lammps-ok:
 
 # The LAMMPS runs of the goals on the command line, for the "[k/n runs done]" lines.
 LAMMPS_GOAL_RUNS = $(sort $(foreach g,$(or $(MAKECMDGOALS),figures),\
-  $(if $(filter figures report,$(g)),$(ALL_LAMMPS_RUNS),$($(g)_LAMMPS_RUNS))))
+  $(if $(filter figures report lammps-figures lammps-runs,$(g)),$(ALL_LAMMPS_RUNS),\
+    $($(patsubst lammps-%,%,$(g))_LAMMPS_RUNS))))
 
 .PHONY: lammps-figures lammps-runs $(FIGURE_NAMES:%=lammps-%)
 lammps-figures: $(FIGURE_NAMES:%=$(LAMMPS_FIGURE_OUT)/%.txt) $(LAMMPS_FIGURE_OUT)/REPORT.md
