@@ -52,7 +52,7 @@ def _convergence(runs):
         if c.statistic == time_step.STATISTICS[0].name:
             error, se = c.error_at(default)
             errors.append(f"{c.case} {100 * error:+.3f} % ± {200 * se:.3f} %")
-    worst = max(abs(c.error_at(default)[0]) + 2 * c.error_at(default)[1] for c in study if c.limit != 0.0)
+    worst = time_step.largest_error(study, default)
     return (f"μeff's time-step error at {time_step.dt_label(default)} (± 2 s.e.): " + "; ".join(errors)
             + f"; every probe statistic within {100 * worst:.2f} % of its dt → 0 limit")
 

@@ -170,12 +170,12 @@ def time_step_section(study) -> list[str]:
         lines.append(f"| {name} | {c.case} | {value:.4f} | {c.limit:.4f} | "
                      f"{100 * error:+.3f} % ± {200 * se:.3f} % | {100 * b:+.2f} % ± {200 * b_se:.2f} % | "
                      f"{int(c.resolved.sum())} of {len(c.dt_fractions)} |")
-    within = [abs(c.error_at(default)[0]) + 2 * c.error_at(default)[1] for c in study if c.limit != 0.0]
-    lines += ["", (f"Every probe statistic lies within {100 * max(within):.2f} % of its dt → 0 limit "
+    within = time_step.largest_error(study, default)
+    lines += ["", (f"Every probe statistic lies within {100 * within:.2f} % of its dt → 0 limit "
                    "at tc/50, twice the standard error included (SPEC asks for 1 %)."
-                   if max(within) < 0.01 else
+                   if within < 0.01 else
                    f"Not every probe statistic lies within 1 % of its dt → 0 limit at tc/50: the "
-                   f"largest error, twice its standard error included, is {100 * max(within):.2f} %."),
+                   f"largest error, twice its standard error included, is {100 * within:.2f} %."),
               "", "The energy ledger's largest residual over a run, relative to the vane's work "
               "(mean of the packings), and its order (least-squares slope of log residual against "
               "log dt over all the steps):", "",

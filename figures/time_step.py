@@ -191,6 +191,13 @@ def converge(stat: Statistic, mu, rotations, fractions, values) -> Convergence:
                        mean, error, second.coefficients[2], first.coefficients[1])
 
 
+def largest_error(study, dt_fraction: float) -> float:
+    """The largest relative error of a probe statistic (every one but the ledger) at a step,
+    twice its standard error included: how far from its dt -> 0 limit any of them can be."""
+    return max(abs(c.error_at(dt_fraction)[0]) + 2 * c.error_at(dt_fraction)[1]
+               for c in study if c.limit != 0.0)
+
+
 def local_orders(c: Convergence) -> list[float]:
     """log2 of the ratio of the errors of consecutive steps (a factor 2 apart)."""
     return [math.log2(abs(a / b)) if a != 0 and b != 0 else math.nan
